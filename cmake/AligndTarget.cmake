@@ -1,0 +1,13 @@
+# Project-wide settings for the project's own targets: warnings as errors, the repository root on
+# the include path (headers are included as "core/gp/gp.h").
+function(alignd_target_defaults target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+endfunction()
+
+# Collects the .cpp files under a folder, leaving out the executable's main.cpp.
+function(alignd_sources out dir)
+  file(GLOB_RECURSE found CONFIGURE_DEPENDS "${dir}/*.cpp")
+  list(FILTER found EXCLUDE REGEX "/main\\.cpp$")
+  set(${out} ${found} PARENT_SCOPE)
+endfunction()

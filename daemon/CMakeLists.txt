@@ -1,0 +1,12 @@
+# daemon: the alignd executable (state machine, control PVs, journal, reports, subcommands).
+alignd_sources(daemon_sources ${CMAKE_CURRENT_SOURCE_DIR})
+add_library(alignd_daemon STATIC ${daemon_sources})
+alignd_target_defaults(alignd_daemon)
+target_link_libraries(alignd_daemon PUBLIC alignd_core alignd_epics alignd_config alignd_twin
+                      spdlog::spdlog SQLite::SQLite3 PNG::PNG TIFF::TIFF)
+target_compile_definitions(alignd_daemon PRIVATE ALIGND_VERSION="${PROJECT_VERSION}")
+
+add_executable(alignd main.cpp)
+alignd_target_defaults(alignd)
+target_link_libraries(alignd PRIVATE alignd_daemon)
+install(TARGETS alignd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

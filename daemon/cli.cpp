@@ -1,0 +1,62 @@
+#include "daemon/cli.h"
+
+#include <exception>
+#include <iostream>
+
+#include "epics/client.h"
+
+#ifndef ALIGND_VERSION
+#define ALIGND_VERSION "0.0.0"
+#endif
+
+namespace alignd::daemon {
+namespace {
+
+int cmd_version(const std::vector<std::string>&) {
+    std::cout << "alignd " << ALIGND_VERSION << " (Channel Access " << epics::libca_version() << ")\n";
+    return 0;
+}
+
+int cmd_demo(const std::vector<std::string>&) {
+    std::cout << "alignd demo: the daemon, twin and agent are not built yet.\n"
+                 "What exists now: the build, the test suite (scripts/test.sh), alignd-bench memory.\n";
+    return 0;
+}
+
+void usage(std::ostream& os) {
+    os << "usage: alignd <command> [options]\n\ncommands:\n";
+    for (const auto& c : subcommands()) os << "  " << c.name << std::string(14 - std::min<std::size_t>(13, c.name.size()), ' ') << c.summary << "\n";
+}
+
+}  // namespace
+
+const std::vector<Subcommand>& subcommands() {
+    static const std::vector<Subcommand> table{
+        {"version", "print the version", cmd_version},
+        {"demo", "run a full alignment on the embedded digital twin", cmd_demo},
+    };
+    return table;
+}
+
+int run_cli(int argc, char** argv) {
+    if (argc < 2 || std::string_view(argv[1]) == "help" || std::string_view(argv[1]) == "--help") {
+        usage(argc < 2 ? std::cerr : std::cout);
+        return argc < 2 ? 2 : 0;
+    }
+    const std::string_view name = argv[1];
+    std::vector<std::string> args(argv + 2, argv + argc);
+    for (const auto& c : subcommands()) {
+        if (c.name != name) continue;
+        try {
+            return c.run(args);
+        } catch (const std::exception& e) {
+            std::cerr << "alignd " << name << ": " << e.what() << "\n";
+            return 1;
+        }
+    }
+    std::cerr << "alignd: unknown command '" << name << "'\n";
+    usage(std::cerr);
+    return 2;
+}
+
+}  // namespace alignd::daemon

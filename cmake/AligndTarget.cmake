@@ -2,6 +2,11 @@
 # the include path (headers are included as "core/gp/gp.h").
 function(alignd_target_defaults target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+  # GCC 12 reports a false -Wrestrict inside libstdc++'s std::string operator+ at -O2/-O3
+  # (GCC bug 105329); it is no finding of ours.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
   target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 endfunction()
 

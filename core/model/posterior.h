@@ -24,4 +24,14 @@ struct Posterior {
     Eigen::VectorXd variance() const { return covariance.diagonal(); }
 };
 
+// Pointwise (marginal) posterior of q points: what candidate screening, analytic acquisition and
+// the validity classifier need, without the q x q covariance (O(q n^2) instead of O(q^2 n)).
+struct MarginalPosterior {
+    Eigen::VectorXd mean;      // q: mu(x_i), output units
+    Eigen::VectorXd variance;  // q: sigma^2(x_i) of f, output units squared
+    // Present only when asked for: d mu(x_i) / d x_{i,j} and d sigma^2(x_i) / d x_{i,j} (q x d).
+    Eigen::MatrixXd dmean;
+    Eigen::MatrixXd dvariance;
+};
+
 }  // namespace alignd

@@ -1,0 +1,31 @@
+// Priors on the log-hyperparameters. The penalized objective log p(y | theta) + log p(theta) is what
+// the fit maximizes, so that 8 points in 8 dimensions still give a sane model.
+#pragma once
+
+#include <optional>
+
+namespace alignd::gp {
+
+// log v ~ Normal(loc, scale^2), i.e. v log-normal. The log-density is taken in the log variable
+// (the optimizer's coordinate), so its mode is v = exp(loc).
+struct LogNormalPrior {
+    double loc = 0.0;
+    double scale = 1.0;
+};
+
+struct Priors {
+    bool enabled = true;
+    // Lengthscales (1 / D_ii). Default (unset): the dimension-scaled prior of Hvarfner et al. 2024,
+    // LogNormal(sqrt(2) + log(d) / 2, sqrt(3)), BoTorch's default since 0.12.
+    std::optional<LogNormalPrior> lengthscale;
+    // Outputscale a^2 in standardized output units: median 1.
+    LogNormalPrior outputscale{0.0, 1.0};
+    // Noise variance in standardized output units: median exp(-4) = 0.018 (BoTorch's LogNormal(-4, 1)).
+    LogNormalPrior noise{-4.0, 1.0};
+    // Skew entries S_ij ~ Normal(0, skew_scale^2): rotations are allowed but not free.
+    double skew_scale = 1.0;
+    // Constant mean (standardized units) ~ Normal(0, mean_scale^2).
+    double mean_scale = 1.0;
+};
+
+}  // namespace alignd::gp

@@ -102,10 +102,18 @@ public:
     double jitter() const { return jitter_; }
 
 private:
+    struct Workspace;
     void validate(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
                   const std::optional<Eigen::VectorXd>& known_noise, const char* where) const;
+    void standardize();
     void refactorize();
-    void clamp(Eigen::VectorXd& theta) const;
+    // Factorizes K(theta) + noise I + diag(known) into ws (with the jitter ladder); throws NumericalError.
+    void factorize(const Eigen::VectorXd& theta, kernel::Kernel& k, Workspace& ws) const;
+    double lml(const Eigen::VectorXd& theta, const Workspace& ws) const;
+    void lml_gradient(const Eigen::VectorXd& theta, const kernel::Kernel& k, Workspace& ws,
+                      Eigen::Ref<Eigen::VectorXd> grad) const;
+    Eigen::VectorXd default_hyperparameters() const;
+    Eigen::VectorXd clamped(Eigen::VectorXd theta) const;
     int idx_noise() const { return 1 + kernel_.transform().num_parameters(); }
     int idx_mean() const { return idx_noise() + 1; }
 
@@ -115,12 +123,13 @@ private:
     Eigen::VectorXd theta_;
     bool fitted_ = false;
 
-    // Data (standardized targets) and the factorization of K + noise I + diag(known).
-    Eigen::MatrixXd X_, Z_;          // inputs and T-transformed inputs
-    Eigen::VectorXd y_std_, known_;  // standardized targets, standardized known noise
+    // Data and the factorization of K + noise I + diag(known) at theta_.
+    Eigen::MatrixXd X_, Z_;          // inputs and T-transformed inputs (rows T x_i)
+    Eigen::VectorXd y_, known_raw_;  // targets and known noise, output units
+    Eigen::VectorXd y_std_, known_;  // the same, standardized
     double y_mean_ = 0.0, y_scale_ = 1.0;
-    Eigen::MatrixXd L_;      // lower Cholesky factor (n x n)
-    Eigen::VectorXd alpha_;  // K^-1 (y - m)
+    Eigen::MatrixXd L_;      // lower Cholesky factor (n x n), upper part zero
+    Eigen::VectorXd alpha_;  // K^-1 (y_std - m)
     double jitter_ = 0.0;
 };
 

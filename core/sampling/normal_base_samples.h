@@ -13,7 +13,8 @@ double inverse_normal_cdf(double p);
 // num_samples x dim matrix of N(0,1) base samples, seeded; dim <= SobolSequence::max_dim().
 Eigen::MatrixXd normal_base_samples(int num_samples, int dim, std::uint64_t seed = 0);
 
-// Centered L2 discrepancy of points in [0,1]^d (Hickernell 1998), smaller is more uniform.
+// Squared centered L2 discrepancy of points in [0,1]^d (Hickernell 1998; scipy.stats.qmc.discrepancy
+// method "CD"), smaller is more uniform.
 double centered_l2_discrepancy(const Eigen::MatrixXd& points);
 
 }  // namespace alignd::sampling

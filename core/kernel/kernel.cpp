@@ -1,0 +1,76 @@
+#include "core/kernel/kernel.h"
+
+#include <cmath>
+#include <string>
+
+#include "core/error.h"
+
+namespace alignd::kernel {
+
+Kernel::Kernel(const KernelOptions& options, int dim)
+    : options_(options), transform_(options.transform, dim, options.latent_groups) {
+    theta_ = Eigen::VectorXd::Zero(num_hyperparameters());
+    set_hyperparameters(theta_);
+}
+
+std::vector<std::string> Kernel::hyperparameter_names() const {
+    std::vector<std::string> names{"outputscale"};
+    for (auto& n : transform_.parameter_names()) names.push_back(n);
+    return names;
+}
+
+void Kernel::set_hyperparameters(const Eigen::VectorXd& theta) {
+    if (theta.size() != num_hyperparameters())
+        throw InvalidInput("kernel: expected " + std::to_string(num_hyperparameters()) +
+                           " hyperparameters, got " + std::to_string(theta.size()));
+    theta_ = theta;
+    outputscale_ = std::exp(theta(0));
+    T_ = transform_.matrix(theta.tail(transform_.num_parameters()));
+}
+
+void Kernel::gram(const Eigen::MatrixXd& Z1, const Eigen::MatrixXd& Z2, Eigen::MatrixXd& K,
+                  Eigen::MatrixXd* R) const {
+    // Distances from explicit differences (not |a|^2 + |b|^2 - 2ab, which loses the small ones).
+    const Eigen::Index n1 = Z1.rows(), n2 = Z2.rows(), d = Z1.cols();
+    K.resize(n1, n2);
+    for (Eigen::Index j = 0; j < n2; ++j) {
+        auto col = K.col(j);
+        col.setZero();
+        for (Eigen::Index k = 0; k < d; ++k) col.array() += (Z1.col(k).array() - Z2(j, k)).square();
+    }
+    K = K.array().sqrt();
+    if (R) *R = K;
+    const Radial radial = options_.radial;
+    const double a2 = outputscale_;
+    K = K.unaryExpr([radial, a2](double r) { return a2 * radial_value(radial, r); });
+}
+
+void Kernel::backprop_gram(const Eigen::MatrixXd& X, const Eigen::MatrixXd& K, const Eigen::MatrixXd& R,
+                           const Eigen::MatrixXd& W, Eigen::Ref<Eigen::VectorXd> grad) const {
+    // d/dlog a^2: K is proportional to a^2.
+    grad(0) += (W.array() * K.array()).sum();
+    // d K_ij / d T = a^2 f'(r)/r (T delta_ij) delta_ij^T with delta_ij = x_i - x_j, so with
+    // C_ij = W_ij a^2 f'(r_ij)/r_ij, d/dT = T sum_ij C_ij delta delta^T = 2 T (X^T diag(C 1) X - X^T C X).
+    const Radial radial = options_.radial;
+    const double a2 = outputscale_;
+    const Eigen::MatrixXd C = W.array() * R.unaryExpr([radial, a2](double r) {
+                                               return a2 * radial_dvalue_over_r(radial, r);
+                                           }).array();
+    const Eigen::VectorXd c1 = C.rowwise().sum();
+    const Eigen::MatrixXd P = 2.0 * (X.transpose() * c1.asDiagonal() * X - X.transpose() * C * X);
+    transform_.backprop(theta_.tail(transform_.num_parameters()), T_ * P,
+                        grad.tail(transform_.num_parameters()));
+}
+
+void Kernel::gradient_x(const Eigen::RowVectorXd& z, const Eigen::MatrixXd& Z2, Eigen::MatrixXd& out) const {
+    const Eigen::Index n2 = Z2.rows();
+    out = (-Z2).rowwise() + z;  // rows z - z2_j
+    const Radial radial = options_.radial;
+    for (Eigen::Index j = 0; j < n2; ++j) {
+        const double r = out.row(j).norm();
+        out.row(j) *= outputscale_ * radial_dvalue_over_r(radial, r);
+    }
+    out = out * T_;
+}
+
+}  // namespace alignd::kernel

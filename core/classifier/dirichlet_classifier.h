@@ -20,6 +20,9 @@ struct DirichletClassifierOptions {
     double alpha_epsilon = 0.01;  // Milios et al.'s alpha_epsilon
     int num_samples = 256;        // Monte-Carlo base samples (Sobol through the inverse normal CDF)
     std::uint64_t seed = 0;
+    // Constant mean of every class GP fixed halfway between the in-class and out-of-class targets
+    // (instead of learned around the data mean, which favours the majority class between points).
+    bool balanced_mean = true;
     gp::GPOptions gp;  // for every class GP (noise is known per point; a floor is still learned)
     gp::FitOptions fit;
 };

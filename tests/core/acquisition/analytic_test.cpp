@@ -2,6 +2,7 @@
 #include <cmath>
 #include <memory>
 
+#include "core/acquisition/cost_aware.h"
 #include "core/acquisition/expected_improvement.h"
 #include "core/acquisition/expected_mean.h"
 #include "core/acquisition/log_expected_improvement.h"
@@ -121,5 +122,30 @@ TEST_CASE("Batched candidate values equal point-by-point values") {
     for (const auto& a : all_analytic(model, 0.8, true)) {
         const Eigen::VectorXd v = a->values(X, 1);
         for (int i = 0; i < 150; i += 7) CHECK(v(i) == Approx(a->value(X.row(i))).epsilon(1e-12));
+    }
+}
+
+TEST_CASE("Cost-aware EI divides EI by the travel time from the current position, with its gradient") {
+    auto model = std::make_shared<test::ToyModel>(3);
+    Eigen::MatrixXd x(1, 3);
+    x << 0.31, 0.72, 0.18;
+    const double best = model->posterior(x, false).mean(0) + 0.2;
+    auto ei = std::make_shared<ExpectedImprovement>(model, context(best, false));
+    auto lei = std::make_shared<LogExpectedImprovement>(model, context(best, false));
+    routing::MotionModel motion = routing::MotionModel::uniform(3, 1.0, 2.0, 0.3);
+    motion.speed << 0.5, 1.0, 2.0;
+    const Eigen::Vector3d here(0.5, 0.5, 0.5), scale(2.0, 1.0, 4.0);
+    CostAwareAcquisition per_second(ei, motion, here, scale);
+    CostAwareAcquisition log_per_second(lei, motion, here, scale);
+    const double t = routing::move_time(motion, (here.array() * scale.array()).matrix(),
+                                        (x.row(0).transpose().array() * scale.array()).matrix());
+    CHECK(per_second.value(x) == Approx(ei->value(x) / (t + 0.1)));
+    CHECK(log_per_second.value(x) == Approx(lei->value(x) - std::log(t + 0.1)));
+    for (const CostAwareAcquisition* a : {&per_second, &log_per_second}) {
+        Eigen::MatrixXd g;
+        a->value(x, &g);
+        const Eigen::MatrixXd fd =
+            test::finite_difference([&](const Eigen::MatrixXd& y) { return a->value(y); }, x);
+        CHECK((g - fd).norm() <= 1e-5 * std::max(1.0, fd.norm()));
     }
 }

@@ -36,9 +36,11 @@ enum class AcquisitionKind {
 
 // How a batch of q > 1 points is chosen.
 enum class BatchStrategy {
-    joint,             // one Monte-Carlo acquisition over all q points, optimized jointly (q d variables)
-    sequential_greedy  // q one-point optimizations, each on models conditioned on fantasies
-                       // (the posterior mean at the points already chosen: "kriging believer")
+    joint,              // one Monte-Carlo acquisition over all q points, optimized jointly (q d variables)
+    sequential_greedy,  // q one-point optimizations; point k maximizes the joint Monte-Carlo value of
+                        // [points already chosen; x] (pending points, BoTorch's sequential mode)
+    kriging_believer    // q one-point optimizations of the analytic acquisition on models conditioned
+                        // on fantasies (the posterior mean) at the points already chosen
 };
 
 enum class KernelTransform { latent, ard, isotropic };
@@ -86,6 +88,7 @@ struct AgentOptions {
     KernelTransform kernel = KernelTransform::latent;
     bool composite = true;  // one GP per output; false models the fitness directly (single output)
     int refit_every = 1;    // hyperparameters refit (warm start) at every k-th tell; others only condition
+    int fit_restarts = 1;   // random restarts of each hyperparameter fit besides the warm start
 
     StopRules stop;
     std::uint64_t seed = 1;
@@ -141,6 +144,8 @@ struct AskReport {
     double seconds = 0.0;
     double route_seconds_given = 0.0;   // move time in proposal order
     double route_seconds_routed = 0.0;  // move time after routing
+    bool fallback = false;              // the models failed numerically; the batch is quasi-random
+    std::string note;                   // why (the error's message) when fallback
 };
 
 class Agent {

@@ -1,0 +1,292 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "core/agent/agent.h"
+#include "core/error.h"
+
+using namespace alignd;
+
+namespace {
+Dof dof(const char* name, double lower, double upper) {
+    Dof d;
+    d.name = name;
+    d.lower = lower;
+    d.upper = upper;
+    return d;
+}
+
+Problem quadratic_problem() {
+    Problem p;
+    p.dofs = {dof("x", -1.0, 1.0), dof("y", -1.0, 1.0)};
+    Objective f;
+    f.name = "f";
+    p.objectives = {f};
+    return p;
+}
+
+double quadratic(const std::vector<double>& x) {
+    return -(x[0] - 0.3) * (x[0] - 0.3) - (x[1] + 0.2) * (x[1] + 0.2);
+}
+
+Observation observe(const std::vector<double>& x, double f, bool valid = true) {
+    Observation o;
+    o.x = x;
+    if (valid) o.outputs["f"] = f;
+    o.valid = valid;
+    if (!valid) o.reason = "no beam";
+    return o;
+}
+
+void run(Agent& agent, int evaluations, int q, double (*f)(const std::vector<double>&)) {
+    while (agent.num_observations() < evaluations) {
+        std::vector<Observation> batch;
+        for (const auto& x : agent.ask(q)) batch.push_back(observe(x, f(x)));
+        agent.tell(batch);
+    }
+}
+}  // namespace
+
+TEST_CASE("The agent finds the optimum of a 2-D quadratic within 20 evaluations") {
+    AgentOptions o;
+    o.raw_candidates = 256;
+    Agent agent(quadratic_problem(), o, {0.0, 0.0});
+    run(agent, 20, 1, quadratic);
+    const BestPoint b = agent.best_observed();
+    INFO("best " << b.x[0] << ", " << b.x[1] << " f = " << b.fitness);
+    CHECK(b.fitness > -1e-3);
+    CHECK(std::abs(agent.best().x[0] - 0.3) < 0.05);
+    CHECK(std::abs(agent.best().x[1] + 0.2) < 0.05);
+}
+
+TEST_CASE("Initialization starts at the current position, then operator points, then Sobol points") {
+    AgentOptions o;
+    o.operator_points = {{0.5, 0.5}};
+    o.initial_points = 6;
+    Agent agent(quadratic_problem(), o, {0.1, -0.4});
+    o.route = false;
+    Agent unrouted(quadratic_problem(), o, {0.1, -0.4});
+    const auto first = unrouted.ask(3);
+    CHECK(first[0] == std::vector<double>{0.1, -0.4});
+    CHECK(first[1] == std::vector<double>{0.5, 0.5});
+    CHECK(unrouted.last_ask().initial_design);
+    for (const auto& p : unrouted.ask(3))
+        for (double v : p) CHECK(std::abs(v) <= 1.0);
+}
+
+TEST_CASE("Replaying a journal through tell() resumes without repeating the initial design") {
+    AgentOptions o;
+    o.initial_points = 6;
+    o.raw_candidates = 128;
+    Agent original(quadratic_problem(), o, {0.0, 0.0});
+    std::vector<Observation> journal;
+    for (int b = 0; b < 2; ++b) {
+        std::vector<Observation> batch;
+        for (const auto& x : original.ask(2)) batch.push_back(observe(x, quadratic(x)));
+        original.tell(batch);
+        journal.insert(journal.end(), batch.begin(), batch.end());
+    }
+    // Resume after 4 of the 6 design points: the next points are design points 5 and 6.
+    Agent resumed(quadratic_problem(), o, {0.0, 0.0});
+    for (std::size_t i = 0; i < journal.size(); i += 2) resumed.tell({journal[i], journal[i + 1]});
+    const auto a = original.ask(2);
+    const auto r = resumed.ask(2);
+    CHECK(a == r);
+    CHECK(resumed.last_ask().initial_design);
+    std::vector<Observation> batch;
+    for (const auto& x : a) batch.push_back(observe(x, quadratic(x)));
+    original.tell(batch);
+    resumed.tell(batch);
+    // Full design replayed: the next ask optimizes, on both, identically.
+    const auto a2 = original.ask(2);
+    const auto r2 = resumed.ask(2);
+    CHECK_FALSE(resumed.last_ask().initial_design);
+    CHECK(a2 == r2);
+    CHECK(resumed.num_batches() == 3);
+}
+
+TEST_CASE("Inactive DOFs are held at their current value and still recorded") {
+    Problem p = quadratic_problem();
+    p.dofs.push_back(dof("z", -5.0, 5.0));
+    p.dofs.back().active = false;
+    AgentOptions o;
+    o.initial_points = 4;
+    o.raw_candidates = 128;
+    Agent agent(p, o, {0.0, 0.0, 2.5});
+    for (int b = 0; b < 3; ++b) {
+        std::vector<Observation> batch;
+        for (const auto& x : agent.ask(2)) {
+            CHECK(x.size() == 3);
+            CHECK(x[2] == 2.5);
+            batch.push_back(observe(x, quadratic(x)));
+        }
+        agent.tell(batch);
+    }
+    for (const auto& h : agent.history()) CHECK(h.x[2] == 2.5);
+}
+
+TEST_CASE("Joint and sequential-greedy batches with the GP give q distinct points in the box") {
+    for (BatchStrategy strategy : {BatchStrategy::joint, BatchStrategy::sequential_greedy}) {
+        AgentOptions o;
+        o.batch_strategy = strategy;
+        o.initial_points = 6;
+        o.raw_candidates = 128;
+        o.mc_samples = 64;
+        Agent agent(quadratic_problem(), o, {0.0, 0.0});
+        run(agent, 6, 3, quadratic);
+        const auto batch = agent.ask(4);
+        INFO("strategy " << static_cast<int>(strategy));
+        REQUIRE(batch.size() == 4);
+        CHECK_FALSE(agent.last_ask().initial_design);
+        CHECK_FALSE(agent.last_ask().fallback);
+        for (std::size_t i = 0; i < 4; ++i) {
+            for (double v : batch[i]) CHECK(std::abs(v) <= 1.0);
+            for (std::size_t k = i + 1; k < 4; ++k)
+                CHECK(std::hypot(batch[i][0] - batch[k][0], batch[i][1] - batch[k][1]) > 1e-3);
+        }
+        CHECK(agent.last_ask().route_seconds_routed <= agent.last_ask().route_seconds_given + 1e-12);
+    }
+}
+
+TEST_CASE(
+    "A Kriging-believer batch starts with the one-point proposal and conditions the rest on fantasies") {
+    AgentOptions o;
+    o.initial_points = 6;
+    o.raw_candidates = 128;
+    o.route = false;
+    o.batch_strategy = BatchStrategy::kriging_believer;
+    Agent kb(quadratic_problem(), o, {0.0, 0.0});
+    Agent single(quadratic_problem(), o, {0.0, 0.0});
+    run(kb, 6, 3, quadratic);
+    run(single, 6, 3, quadratic);
+    const auto batch = kb.ask(3);
+    const auto one = single.ask(1);
+    REQUIRE(batch.size() == 3);
+    CHECK_FALSE(kb.last_ask().fallback);
+    CHECK(batch[0][0] == Approx(one[0][0]).margin(1e-9));
+    CHECK(batch[0][1] == Approx(one[0][1]).margin(1e-9));
+    // The fantasy lowers the variance at the first point, so the second one moves.
+    CHECK(std::hypot(batch[0][0] - batch[1][0], batch[0][1] - batch[1][1]) > 1e-6);
+}
+
+TEST_CASE("A max step per DOF keeps proposals within reach of the current position") {
+    AgentOptions o;
+    o.initial_points = 5;
+    o.raw_candidates = 128;
+    o.max_step = {0.1, 0.2};
+    Agent agent(quadratic_problem(), o, {0.0, 0.0});
+    run(agent, 5, 1, quadratic);
+    for (int i = 0; i < 3; ++i) {
+        const std::vector<double> here = agent.current_position();
+        const auto x = agent.ask(1).front();
+        CHECK(std::abs(x[0] - here[0]) <= 0.1 + 1e-9);
+        CHECK(std::abs(x[1] - here[1]) <= 0.2 + 1e-9);
+        agent.tell(observe(x, quadratic(x)));
+    }
+}
+
+TEST_CASE("The evaluation budget ends the run at the budget, not before") {
+    AgentOptions o;
+    o.initial_points = 4;
+    o.stop.max_evaluations = 6;
+    o.raw_candidates = 64;
+    Agent agent(quadratic_problem(), o, {0.0, 0.0});
+    run(agent, 4, 2, quadratic);
+    CHECK_FALSE(agent.converged().converged);
+    run(agent, 6, 2, quadratic);
+    const ConvergenceStatus c = agent.converged();
+    CHECK(c.converged);
+    CHECK(c.reason == StopReason::max_evaluations);
+    CHECK(std::string(to_string(c.reason)) == "max_evaluations");
+}
+
+TEST_CASE("The wall-clock budget uses the injected clock") {
+    double now = 100.0;
+    AgentOptions o;
+    o.stop.max_evaluations = 0;
+    o.stop.wall_clock_s = 30.0;
+    o.clock = [&now] { return now; };
+    Agent agent(quadratic_problem(), o, {0.0, 0.0});
+    now = 129.0;
+    CHECK_FALSE(agent.converged().converged);
+    now = 130.0;
+    CHECK(agent.converged().reason == StopReason::wall_clock);
+}
+
+TEST_CASE("Plateau fires after k optimization batches without improvement on a flat objective") {
+    AgentOptions o;
+    o.initial_points = 4;
+    o.raw_candidates = 64;
+    o.stop.max_evaluations = 0;
+    o.stop.plateau_batches = 2;
+    o.stop.plateau_tolerance = 1e-6;
+    Agent agent(quadratic_problem(), o, {0.0, 0.0});
+    auto flat = [](const std::vector<double>& x) { return x[0] > 0.9 ? 1.0 : 0.0; };
+    int batches_after_design = 0;
+    while (!agent.converged().converged && batches_after_design < 10) {
+        std::vector<Observation> batch;
+        const auto xs = agent.ask(2);
+        const bool design = agent.last_ask().initial_design;
+        for (const auto& x : xs) batch.push_back(observe(x, std::min(flat(x), 0.0)));
+        agent.tell(batch);
+        if (!design) ++batches_after_design;
+        if (batches_after_design < 2) CHECK_FALSE(agent.converged().converged);
+    }
+    CHECK(agent.converged().reason == StopReason::plateau);
+    CHECK(batches_after_design == 2);
+}
+
+TEST_CASE("Exhausted acquisition fires when no point is expected to beat the noise") {
+    AgentOptions o;
+    o.initial_points = 6;
+    o.raw_candidates = 64;
+    o.acquisition = AcquisitionKind::log_expected_improvement;
+    o.stop.max_evaluations = 0;
+    o.stop.exhausted_batches = 2;
+    o.stop.exhausted_fraction = 1e6;  // any EI counts as exhausted: fires exactly after 2 optimization asks
+    Agent agent(quadratic_problem(), o, {0.0, 0.0});
+    run(agent, 6, 2, quadratic);
+    CHECK_FALSE(agent.converged().converged);
+    run(agent, 8, 2, quadratic);
+    CHECK_FALSE(agent.converged().converged);
+    run(agent, 10, 2, quadratic);
+    CHECK(agent.converged().reason == StopReason::exhausted_acquisition);
+}
+
+TEST_CASE("Invalid readings are recorded with their reason, and the history exports to CSV and JSON") {
+    AgentOptions o;
+    o.initial_points = 6;
+    o.raw_candidates = 64;
+    Agent agent(quadratic_problem(), o, {0.0, 0.0});
+    for (int b = 0; b < 4; ++b) {
+        std::vector<Observation> batch;
+        for (const auto& x : agent.ask(2))
+            batch.push_back(x[0] < -0.5 ? observe(x, 0, false) : observe(x, quadratic(x)));
+        agent.tell(batch);
+    }
+    REQUIRE(agent.history().size() == 8);
+    const std::string csv = agent.history_csv();
+    CHECK(csv.rfind("index,batch,time,x,y,f,valid,reason,fitness\n", 0) == 0);
+    CHECK(std::count(csv.begin(), csv.end(), '\n') == 9);
+    const std::string json = agent.history_json();
+    CHECK(json.front() == '[');
+    CHECK(json.find("\"batch\":3") != std::string::npos);
+    for (const auto& h : agent.history()) {
+        CHECK(h.batch == h.index / 2);
+        if (!h.valid) {
+            CHECK(h.reason == "no beam");
+            CHECK(std::isnan(h.fitness));
+        }
+    }
+}
+
+TEST_CASE("tell() rejects a NaN readback or a missing output and records nothing") {
+    Agent agent(quadratic_problem(), {}, {0.0, 0.0});
+    CHECK_THROWS_AS(agent.tell(observe({NAN, 0.0}, 1.0)), InvalidInput);
+    Observation missing;
+    missing.x = {0.0, 0.0};
+    CHECK_THROWS_AS(agent.tell(missing), InvalidInput);
+    CHECK(agent.num_observations() == 0);
+    CHECK_THROWS_AS(make_observation(agent.problem(), {{"x", 0.0}}, {}, true), InvalidInput);
+    const Observation named = make_observation(agent.problem(), {{"x", 0.1}, {"y", 0.2}}, {{"f", 1.0}}, true);
+    CHECK(named.x == std::vector<double>{0.1, 0.2});
+}

@@ -11,7 +11,9 @@ foreach(f ${suite_files})
 endforeach()
 configure_file(registry.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/registry.cpp @ONLY)
 
-add_library(alignd_bench STATIC ${suite_files} ${CMAKE_CURRENT_BINARY_DIR}/registry.cpp bench.cpp)
+# Benchmark problems (bench/problems/, one file each) shared by the suites.
+file(GLOB problem_files CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/problems/*.cpp")
+add_library(alignd_bench STATIC ${suite_files} ${problem_files} ${CMAKE_CURRENT_BINARY_DIR}/registry.cpp bench.cpp)
 alignd_target_defaults(alignd_bench)
 target_link_libraries(alignd_bench PUBLIC alignd_core alignd_epics alignd_config alignd_twin alignd_daemon)
 

@@ -39,13 +39,14 @@ struct Roi {
 };
 
 struct AnalysisOptions {
-    // Hot and dead pixels: a pixel whose residual r = p - median3x3(p) satisfies
-    // |r| > bad_pixel_k * sigma_r (sigma_r = 1.4826 MAD of the residuals over the frame) and
-    // |r| > bad_pixel_contrast * |median3x3(p) - background| is replaced by median3x3(p).
-    // The contrast test keeps the true peak of a sharp spot (sigma >= 1.5 px) untouched.
+    // Hot and dead pixels: with r = p - median3x3(p), sigma_r = 1.4826 MAD of r over the frame and
+    // s = |median3x3(p) - background|, a pixel is replaced by median3x3(p) when |r| > bad_pixel_k
+    // sigma_r and either r > bad_pixel_contrast s (hot) or -r > bad_pixel_contrast s / 2 (dead).
+    // The contrast test keeps the true peak of a sharp spot untouched: a sampled Gaussian of
+    // sigma >= 1.5 px has no pixel more than 0.56 s above its neighbourhood median.
     bool reject_bad_pixels = true;
     double bad_pixel_k = 6.0;
-    double bad_pixel_contrast = 0.5;
+    double bad_pixel_contrast = 1.0;
 
     BackgroundMethod background = BackgroundMethod::border;
     int border_width = 8;                 // pixels, on each side of the ROI

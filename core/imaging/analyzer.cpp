@@ -1,0 +1,736 @@
+// The analysis pipeline (docs/imaging.md has the conventions and the reasoning):
+//   1. background plane and noise from the ROI border (or low quantiles), sampled;
+//   2. the scale of 3x3-median residuals, sampled;
+//   3. one pass over the ROI: read (+ luminance, - dark) into a 3-row ring, 3x3 median, hot/dead
+//      pixel replacement, background subtraction into the working frame, peak, saturation, and
+//      (when the threshold is known) the runs above threshold for the spot finder;
+//   4. spots (connected components), the main spot's thresholded moments start the window;
+//   5. ISO 11146-3 iterative integration window: moments and projections over the window;
+//   6. Gaussian + pedestal fit of the projections; 7. quality labels.
+#include "core/imaging/analyzer.h"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "core/imaging/profile_fit.h"
+#include "core/imaging/robust.h"
+#include "core/imaging/spots.h"
+
+namespace alignd::imaging {
+namespace {
+
+// For Gaussian noise, 1.4826 MAD of p - median3x3(p) is 0.864 sigma (measured on 2e6 draws).
+constexpr double kResidualToNoise = 0.864;
+
+using RowReader = void (*)(const ImageView&, int y, int x0, int n, float* out, std::uint8_t* sat,
+                           float level);
+
+template <class T>
+void read_row(const ImageView& v, int y, int x0, int n, float* out, std::uint8_t* sat, float level) {
+    const T* base = static_cast<const T*>(v.data);
+    const std::size_t w = static_cast<std::size_t>(v.width);
+    const std::size_t h = static_cast<std::size_t>(v.height);
+    const std::size_t row = static_cast<std::size_t>(y);
+    if (v.color == ColorMode::mono) {
+        const T* p = base + row * w + static_cast<std::size_t>(x0);
+        for (int i = 0; i < n; ++i) out[i] = static_cast<float>(p[i]);
+        if (sat)
+            for (int i = 0; i < n; ++i) sat[i] = static_cast<float>(p[i]) >= level;
+        return;
+    }
+    const T *r, *g, *b;
+    std::size_t step = 1;
+    if (v.color == ColorMode::rgb1) {
+        r = base + (row * w + static_cast<std::size_t>(x0)) * 3;
+        g = r + 1;
+        b = r + 2;
+        step = 3;
+    } else if (v.color == ColorMode::rgb2) {
+        r = base + row * w * 3 + static_cast<std::size_t>(x0);
+        g = r + w;
+        b = r + 2 * w;
+    } else {
+        r = base + row * w + static_cast<std::size_t>(x0);
+        g = r + w * h;
+        b = g + w * h;
+    }
+    for (int i = 0; i < n; ++i) {
+        const std::size_t k = static_cast<std::size_t>(i) * step;
+        const float R = static_cast<float>(r[k]), G = static_cast<float>(g[k]), B = static_cast<float>(b[k]);
+        out[i] = 0.299f * R + 0.587f * G + 0.114f * B;
+        if (sat) sat[i] = std::max(R, std::max(G, B)) >= level;
+    }
+}
+
+RowReader reader_for(PixelType t) {
+    switch (t) {
+        case PixelType::u8:
+            return &read_row<std::uint8_t>;
+        case PixelType::u16:
+            return &read_row<std::uint16_t>;
+        case PixelType::i16:
+            return &read_row<std::int16_t>;
+        case PixelType::i32:
+            return &read_row<std::int32_t>;
+        case PixelType::u32:
+            return &read_row<std::uint32_t>;
+        case PixelType::f32:
+            return &read_row<float>;
+        case PixelType::f64:
+            return &read_row<double>;
+    }
+    throw InvalidInput("unknown pixel type");
+}
+
+inline float min3(float a, float b, float c) {
+    return std::min(a, std::min(b, c));
+}
+inline float max3(float a, float b, float c) {
+    return std::max(a, std::max(b, c));
+}
+inline float med3(float a, float b, float c) {
+    return std::max(std::min(a, b), std::min(std::max(a, b), c));
+}
+
+// Background b(x, y) = level + gx (x - xc) + gy (y - yc) in ROI-local coordinates.
+struct Plane {
+    double level = 0, gx = 0, gy = 0, xc = 0, yc = 0;
+    double at(double x, double y) const { return level + gx * (x - xc) + gy * (y - yc); }
+};
+
+struct Moments {
+    double s0 = 0, cx = 0, cy = 0, vxx = 0, vyy = 0, vxy = 0;
+    bool ok = false;
+};
+
+void set_reason(QualityLabel& l, const char* fmt, auto... args) {
+    l.fired = true;
+    std::snprintf(l.reason, sizeof l.reason, fmt, args...);
+}
+
+}  // namespace
+
+struct Analyzer::Impl {
+    AnalysisOptions opt;
+    std::vector<float> dark;
+    int dark_w = 0, dark_h = 0;
+
+    // Working buffers, sized on the first frame of a given ROI and reused after.
+    std::vector<float> work;                // ROI, background-subtracted, bad pixels replaced
+    std::vector<float> ring[3];             // raw - dark rows, padded by one pixel each side
+    std::vector<std::uint8_t> sat_ring[3];  // raw >= saturation level
+    std::vector<float> lo, mid, hi;         // sorted columns of the 3x3 neighbourhood
+    std::vector<float> samples, tmp;        // background and residual samples
+    std::vector<float> xs, xs2;             // window column coordinates and their squares
+    std::vector<double> proj_x, proj_y;
+    Eigen::ArrayXf col;
+    SpotFinder spot_finder;
+
+    // Per-frame state.
+    const ImageView* frame = nullptr;
+    RowReader reader = nullptr;
+    int rx = 0, ry = 0, n = 0, m = 0;
+    float level = 0;
+    bool check_sat = false;
+
+    void load(int y, float* out, std::uint8_t* sat, int x0, int count) const {
+        reader(*frame, ry + y, rx + x0, count, out, sat, level);
+        if (!dark.empty()) {
+            const float* d = dark.data() +
+                             static_cast<std::size_t>(ry + y) * static_cast<std::size_t>(dark_w) +
+                             static_cast<std::size_t>(rx + x0);
+            for (int i = 0; i < count; ++i) out[i] -= d[i];
+        }
+    }
+
+    Plane border_background(double& noise);
+    Plane percentile_background(double& noise);
+    double residual_scale();
+    Moments window_moments(const Rect& r, float threshold, bool keep_projections);
+    double outside_pedestal(const Rect& win, double noise);
+    Moments iterate_window(Rect& win, Moments mo, float threshold, int& iterations);
+    double pedestal = 0;  // residual background found outside the window, subtracted by window_moments
+    Rect window_around(const Moments& mo) const;
+    BeamStats analyze(const ImageView& f);
+};
+
+Plane Analyzer::Impl::border_background(double& noise) {
+    const int bw = opt.border_width;
+    samples.clear();
+    tmp.resize(static_cast<std::size_t>(std::max(n, bw)));
+    // Strip order: top, bottom, left, right; each strip's samples are contiguous in `samples`.
+    std::size_t strip_end[4];
+    for (int y = 0; y < bw; ++y) {
+        load(y, tmp.data(), nullptr, 0, n);
+        samples.insert(samples.end(), tmp.begin(), tmp.begin() + n);
+    }
+    strip_end[0] = samples.size();
+    for (int y = m - bw; y < m; ++y) {
+        load(y, tmp.data(), nullptr, 0, n);
+        samples.insert(samples.end(), tmp.begin(), tmp.begin() + n);
+    }
+    strip_end[1] = samples.size();
+    for (int y = bw; y < m - bw; ++y) {
+        load(y, tmp.data(), nullptr, 0, bw);
+        samples.insert(samples.end(), tmp.begin(), tmp.begin() + bw);
+    }
+    strip_end[2] = samples.size();
+    for (int y = bw; y < m - bw; ++y) {
+        load(y, tmp.data(), nullptr, n - bw, bw);
+        samples.insert(samples.end(), tmp.begin(), tmp.begin() + bw);
+    }
+    strip_end[3] = samples.size();
+
+    Plane p;
+    p.xc = 0.5 * (n - 1);
+    p.yc = 0.5 * (m - 1);
+    const double half = 0.5 * (bw - 1);
+    if (opt.background_plane && m - 2 * bw >= 1) {
+        // The strip medians sit at the strips' centre lines; their differences give the gradient.
+        std::vector<float>& s = tmp;
+        auto strip_median = [&](std::size_t a, std::size_t b) {
+            s.assign(samples.begin() + static_cast<std::ptrdiff_t>(a),
+                     samples.begin() + static_cast<std::ptrdiff_t>(b));
+            return robust::median(s);
+        };
+        const double top = strip_median(0, strip_end[0]), bottom = strip_median(strip_end[0], strip_end[1]);
+        const double left = strip_median(strip_end[1], strip_end[2]),
+                     right = strip_median(strip_end[2], strip_end[3]);
+        p.gx = (right - left) / ((n - 1 - half) - half);
+        p.gy = (bottom - top) / ((m - 1 - half) - half);
+    }
+    // Residuals about the plane: their median is the level, their MAD the noise.
+    std::size_t i = 0;
+    auto sub = [&](std::size_t end, auto coord) {
+        for (std::size_t k = 0; i < end; ++i, ++k) {
+            const auto [x, y] = coord(k);
+            samples[i] -= static_cast<float>(p.gx * (x - p.xc) + p.gy * (y - p.yc));
+        }
+    };
+    sub(strip_end[0], [&](std::size_t k) { return std::pair<double, double>(k % n, k / n); });
+    sub(strip_end[1], [&](std::size_t k) { return std::pair<double, double>(k % n, m - bw + k / n); });
+    sub(strip_end[2], [&](std::size_t k) { return std::pair<double, double>(k % bw, bw + k / bw); });
+    sub(strip_end[3], [&](std::size_t k) { return std::pair<double, double>(n - bw + k % bw, bw + k / bw); });
+    const double med = robust::median(samples);
+    tmp.assign(samples.begin(), samples.end());
+    noise = robust::mad_sigma(tmp, med);
+    p.level = robust::clipped_mean(samples, med, noise);
+    return p;
+}
+
+Plane Analyzer::Impl::percentile_background(double& noise) {
+    // About 64k samples spread over the ROI.
+    const int sy = std::max(1, m / 256);
+    const std::size_t rows = static_cast<std::size_t>((m + sy - 1) / sy);
+    const int sx = std::max(1, static_cast<int>(static_cast<std::size_t>(n) * rows / 65536));
+    samples.clear();
+    tmp.resize(static_cast<std::size_t>(n));
+    for (int y = 0; y < m; y += sy) {
+        load(y, tmp.data(), nullptr, 0, n);
+        for (int x = 0; x < n; x += sx) samples.push_back(tmp[x]);
+    }
+    // For background pixels ~ N(b, sigma): the p and p/4 quantiles fix both b and sigma
+    // (beam pixels only raise the upper quantiles, which are not used).
+    const double p = opt.background_percentile / 100, p4 = p / 4;
+    const double q = robust::quantile(samples, p), q4 = robust::quantile(samples, p4);
+    const double zp = robust::normal_quantile(p), z4 = robust::normal_quantile(p4);
+    Plane pl;
+    noise = (q - q4) / (zp - z4);
+    pl.level = q - zp * noise;
+    pl.xc = 0.5 * (n - 1);
+    pl.yc = 0.5 * (m - 1);
+    return pl;
+}
+
+double Analyzer::Impl::residual_scale() {
+    if (m < 3 || n < 3) return 0;
+    const int rows = std::min(m - 2, 64);
+    const int sx = std::max(1, (n - 2) * rows / 8192);
+    samples.clear();
+    tmp.resize(static_cast<std::size_t>(3 * n));
+    float* r0 = tmp.data();
+    float* r1 = r0 + n;
+    float* r2 = r1 + n;
+    for (int k = 0; k < rows; ++k) {
+        const int y = 1 + static_cast<int>(static_cast<long>(k) * (m - 2) / rows);
+        load(y - 1, r0, nullptr, 0, n);
+        load(y, r1, nullptr, 0, n);
+        load(y + 1, r2, nullptr, 0, n);
+        for (int x = 1 + (k % sx); x < n - 1; x += sx) {
+            float v[9] = {r0[x - 1], r0[x],     r0[x + 1], r1[x - 1], r1[x],
+                          r1[x + 1], r2[x - 1], r2[x],     r2[x + 1]};
+            std::nth_element(v, v + 4, v + 9);
+            samples.push_back(r1[x] - v[4]);
+        }
+    }
+    const double center = robust::median(samples);
+    return robust::mad_sigma(samples, center);
+}
+
+Rect Analyzer::Impl::window_around(const Moments& mo) const {
+    // ISO 11146-3: the integration area is window_widths times the beam width d = 4 sigma, centred.
+    const double hx = std::max(2.0, 2.0 * opt.window_widths * std::sqrt(mo.vxx));
+    const double hy = std::max(2.0, 2.0 * opt.window_widths * std::sqrt(mo.vyy));
+    auto clampi = [](double v, int lo, int hi) {
+        return static_cast<int>(std::clamp(v, static_cast<double>(lo), static_cast<double>(hi)));
+    };
+    Rect r;
+    r.x0 = clampi(std::floor(mo.cx - hx), 0, n - 1);
+    r.x1 = clampi(std::ceil(mo.cx + hx) + 1, 1, n);
+    r.y0 = clampi(std::floor(mo.cy - hy), 0, m - 1);
+    r.y1 = clampi(std::ceil(mo.cy + hy) + 1, 1, m);
+    return r;
+}
+
+Moments Analyzer::Impl::window_moments(const Rect& r, float threshold, bool keep_projections) {
+    // Coordinates relative to the window centre keep <x^2> - <x>^2 free of cancellation.
+    const int w = r.width();
+    const double x_ref = 0.5 * (r.x0 + r.x1 - 1), y_ref = 0.5 * (r.y0 + r.y1 - 1);
+    xs.resize(static_cast<std::size_t>(w));
+    xs2.resize(static_cast<std::size_t>(w));
+    for (int i = 0; i < w; ++i) {
+        xs[i] = static_cast<float>(r.x0 + i - x_ref);
+        xs2[i] = xs[i] * xs[i];
+    }
+    Eigen::Map<const Eigen::ArrayXf> X(xs.data(), w), X2(xs2.data(), w);
+    if (keep_projections) {
+        col.setZero(w);
+        proj_y.resize(static_cast<std::size_t>(r.height()));
+    }
+    double S0 = 0, Sx = 0, Sxx = 0, Sy = 0, Syy = 0, Sxy = 0;
+    for (int y = r.y0; y < r.y1; ++y) {
+        Eigen::Map<const Eigen::ArrayXf> row(work.data() + static_cast<std::size_t>(y) * n + r.x0, w);
+        double s0, s1, s2;
+        if (opt.threshold_moments) {
+            const Eigen::ArrayXf::ConstantReturnType zero = Eigen::ArrayXf::Zero(w);
+            const auto kept = (row > threshold).select(row, zero);
+            s0 = kept.sum();
+            s1 = (kept * X).sum();
+            s2 = (kept * X2).sum();
+            if (keep_projections) col += kept;
+        } else {
+            s0 = row.sum();
+            s1 = (row * X).sum();
+            s2 = (row * X2).sum();
+            if (keep_projections) col += row;
+        }
+        const double yd = y - y_ref;
+        S0 += s0;
+        Sx += s1;
+        Sxx += s2;
+        Sy += yd * s0;
+        Syy += yd * yd * s0;
+        Sxy += yd * s1;
+        if (keep_projections) proj_y[static_cast<std::size_t>(y - r.y0)] = s0;
+    }
+    // A residual pedestal p contributes p * sum over the window of 1, x, x^2, y, y^2, x y: removed
+    // in closed form (the window is symmetric about the reference point, so odd sums vanish).
+    const int h = r.height();
+    if (pedestal != 0 && !opt.threshold_moments) {
+        double sx2 = 0, sy2 = 0;
+        for (int i = 0; i < w; ++i) sx2 += static_cast<double>(xs2[i]);
+        for (int y = r.y0; y < r.y1; ++y) sy2 += (y - y_ref) * (y - y_ref);
+        S0 -= pedestal * w * h;
+        Sxx -= pedestal * sx2 * h;
+        Syy -= pedestal * sy2 * w;
+        if (keep_projections) {
+            col -= static_cast<float>(pedestal * h);
+            for (double& v : proj_y) v -= pedestal * w;
+        }
+    }
+    if (keep_projections) {
+        proj_x.resize(static_cast<std::size_t>(w));
+        for (int i = 0; i < w; ++i) proj_x[i] = col[i];
+    }
+    Moments mo;
+    mo.s0 = S0;
+    if (!(S0 > 0)) return mo;
+    const double mx = Sx / S0, my = Sy / S0;
+    mo.cx = x_ref + mx;
+    mo.cy = y_ref + my;
+    mo.vxx = Sxx / S0 - mx * mx;
+    mo.vyy = Syy / S0 - my * my;
+    mo.vxy = Sxy / S0 - mx * my;
+    mo.ok = mo.vxx > 0 && mo.vyy > 0 && std::isfinite(mo.vxx + mo.vyy + mo.vxy);
+    return mo;
+}
+
+double Analyzer::Impl::outside_pedestal(const Rect& win, double noise) {
+    // Up to about 64k cleaned pixels of the ROI outside the window, evenly strided.
+    const std::size_t outside =
+        static_cast<std::size_t>(n) * m - static_cast<std::size_t>(win.width()) * win.height();
+    if (outside < 256) return 0;
+    const std::size_t stride = std::max<std::size_t>(1, outside / 65536);
+    samples.clear();
+    std::size_t k = 0;
+    for (int y = 0; y < m; ++y) {
+        const float* row = work.data() + static_cast<std::size_t>(y) * n;
+        const bool in_rows = y >= win.y0 && y < win.y1;
+        for (int x = 0; x < n; ++x) {
+            if (in_rows && x >= win.x0 && x < win.x1) {
+                x = win.x1 - 1;
+                continue;
+            }
+            if (k++ % stride == 0) samples.push_back(row[x]);
+        }
+    }
+    return robust::clipped_mean(samples, 0.0, noise);
+}
+
+Moments Analyzer::Impl::iterate_window(Rect& win, Moments mo, float threshold, int& iterations) {
+    Rect before = win;  // detects a 2-cycle between two windows a pixel apart
+    for (int it = 1; it <= opt.window_max_iterations; ++it) {
+        const Moments next = window_moments(win, threshold, true);
+        ++iterations;
+        mo = next;
+        // A window whose second moment is not positive holds no beam worth the name; keep it and
+        // let the labels speak.
+        if (!next.ok) break;
+        const Rect nw = window_around(mo);
+        auto same = [](const Rect& a, const Rect& b) {
+            return a.x0 == b.x0 && a.x1 == b.x1 && a.y0 == b.y0 && a.y1 == b.y1;
+        };
+        if (same(nw, win) || same(nw, before) || it == opt.window_max_iterations) break;
+        before = win;
+        win = nw;
+    }
+    return mo;
+}
+
+BeamStats Analyzer::Impl::analyze(const ImageView& f) {
+    if (!f.data || f.width <= 0 || f.height <= 0)
+        throw InvalidInput("image analysis: empty frame (" + std::to_string(f.width) + "x" +
+                           std::to_string(f.height) + ")");
+    const Roi& roi = opt.roi;
+    rx = roi.x;
+    ry = roi.y;
+    n = roi.width > 0 ? roi.width : f.width - rx;
+    m = roi.height > 0 ? roi.height : f.height - ry;
+    if (rx >= f.width || ry >= f.height || n <= 0 || m <= 0 || rx + n > f.width || ry + m > f.height)
+        throw InvalidInput("image analysis: roi [" + std::to_string(roi.x) + ", " + std::to_string(roi.y) +
+                           ", " + std::to_string(roi.width) + ", " + std::to_string(roi.height) +
+                           "] is outside the " + std::to_string(f.width) + "x" + std::to_string(f.height) +
+                           " frame");
+    if (!dark.empty() && (dark_w != f.width || dark_h != f.height))
+        throw InvalidInput("image analysis: dark frame is " + std::to_string(dark_w) + "x" +
+                           std::to_string(dark_h) + ", the frame " + std::to_string(f.width) + "x" +
+                           std::to_string(f.height));
+    if (opt.background == BackgroundMethod::border && 2 * opt.border_width >= std::min(n, m))
+        throw InvalidInput("image analysis: border_width " + std::to_string(opt.border_width) +
+                           " leaves no interior in a " + std::to_string(n) + "x" + std::to_string(m) +
+                           " roi");
+    frame = &f;
+    reader = reader_for(f.type);
+    const double full_scale = opt.saturation_level > 0 ? opt.saturation_level : type_full_scale(f.type);
+    check_sat = full_scale > 0 && opt.on(Label::saturated) != LabelEffect::ignore;
+    level = static_cast<float>(full_scale);
+
+    BeamStats st;
+    st.roi = Rect{rx, ry, rx + n, ry + m};
+    for (int i = 0; i < kLabelCount; ++i) {
+        st.labels[i].kind = static_cast<Label>(i);
+        st.labels[i].effect = opt.effect[i];
+    }
+
+    // 1-2. Background and noise; scale of the median residuals.
+    double noise = 0;
+    Plane bg;
+    bg.xc = 0.5 * (n - 1);
+    bg.yc = 0.5 * (m - 1);
+    if (opt.background == BackgroundMethod::border)
+        bg = border_background(noise);
+    else if (opt.background == BackgroundMethod::percentile)
+        bg = percentile_background(noise);
+    const double sigma_r = residual_scale();
+    if (opt.background == BackgroundMethod::none || !(noise > 0)) noise = sigma_r / kResidualToNoise;
+    st.background = bg.level;
+    st.noise = noise;
+
+    // 3. The one full pass.
+    const std::size_t npix = static_cast<std::size_t>(n) * static_cast<std::size_t>(m);
+    work.resize(npix);
+    for (int k = 0; k < 3; ++k) {
+        ring[k].resize(static_cast<std::size_t>(n) + 2);
+        sat_ring[k].resize(static_cast<std::size_t>(n));
+    }
+    lo.resize(static_cast<std::size_t>(n) + 2);
+    mid.resize(lo.size());
+    hi.resize(lo.size());
+    const bool threshold_known = opt.threshold != ThresholdMethod::peak_fraction;
+    float threshold = opt.threshold == ThresholdMethod::noise ? static_cast<float>(opt.threshold_k * noise)
+                                                              : -std::numeric_limits<float>::infinity();
+    spot_finder.begin();
+    auto load_ring = [&](int y) {
+        float* r = ring[y % 3].data();
+        load(y, r + 1, check_sat ? sat_ring[y % 3].data() : nullptr, 0, n);
+        r[0] = r[1];
+        r[n + 1] = r[n];
+    };
+    const float kr = static_cast<float>(opt.bad_pixel_k * sigma_r);
+    const float contrast = static_cast<float>(opt.bad_pixel_contrast);
+    const bool reject = opt.reject_bad_pixels && n >= 3 && m >= 3;
+    float peak = -std::numeric_limits<float>::infinity();
+    int peak_row = 0;
+    long rejected = 0, saturated = 0;
+    load_ring(0);
+    for (int y = 0; y < m; ++y) {
+        if (y + 1 < m) load_ring(y + 1);
+        const float* up = ring[(y > 0 ? y - 1 : 0) % 3].data();
+        const float* cur = ring[y % 3].data();
+        const float* down = ring[(y + 1 < m ? y + 1 : y) % 3].data();
+        const std::uint8_t* sat = sat_ring[y % 3].data();
+        float* out = work.data() + static_cast<std::size_t>(y) * n;
+        const float row_bg = static_cast<float>(bg.at(0, y));
+        const float gx = static_cast<float>(bg.gx);
+        if (reject) {
+            for (int X = 0; X < n + 2; ++X) {
+                const float a = up[X], b = cur[X], c = down[X];
+                const float l = std::min(a, b), h = std::max(a, b);
+                lo[X] = std::min(l, c);
+                hi[X] = std::max(h, c);
+                mid[X] = std::max(l, std::min(h, c));
+            }
+            // Median of 9 from sorted columns: med3(max of lows, med3 of mids, min of highs).
+            long rej = 0, sat_kept = 0;
+            for (int x = 0; x < n; ++x) {
+                const float med =
+                    med3(max3(lo[x], lo[x + 1], lo[x + 2]), med3(mid[x], mid[x + 1], mid[x + 2]),
+                         min3(hi[x], hi[x + 1], hi[x + 2]));
+                const float v = cur[x + 1];
+                const float b = row_bg + gx * static_cast<float>(x);
+                // Hot: above the median by the contrast times the median's signal; dead: below it
+                // by half that (a sampled Gaussian of sigma >= 1.5 px never has a pixel 0.56 x its
+                // neighbourhood median above that median, nor a pixel far below it).
+                const float r = v - med, s = std::fabs(med - b);
+                const bool bad = std::fabs(r) > kr && (r > contrast * s || -r > 0.5f * contrast * s);
+                out[x] = (bad ? med : v) - b;
+                rej += bad;
+                if (check_sat) sat_kept += sat[x] && !bad;
+            }
+            rejected += rej;
+            saturated += sat_kept;
+        } else {
+            long sat_kept = 0;
+            for (int x = 0; x < n; ++x) {
+                out[x] = cur[x + 1] - (row_bg + gx * static_cast<float>(x));
+                if (check_sat) sat_kept += sat[x];
+            }
+            saturated += sat_kept;
+        }
+        const float row_max = Eigen::Map<const Eigen::ArrayXf>(out, n).maxCoeff();
+        if (row_max > peak) {
+            peak = row_max;
+            peak_row = y;
+        }
+        if (threshold_known && row_max > threshold) spot_finder.add_row(y, out, n, threshold);
+    }
+    {
+        const float* out = work.data() + static_cast<std::size_t>(peak_row) * n;
+        st.peak_x = rx + static_cast<int>(std::max_element(out, out + n) - out);
+        st.peak_y = ry + peak_row;
+    }
+    st.peak = peak;  // corrected for the pedestal below
+    st.rejected_pixels = static_cast<int>(rejected);
+    st.saturated_pixels = static_cast<int>(saturated);
+    st.snr = noise > 0 ? peak / noise : (peak > 0 ? std::numeric_limits<double>::infinity() : 0.0);
+    if (!threshold_known) {
+        threshold = static_cast<float>(opt.threshold_fraction * peak);
+        for (int y = 0; y < m; ++y)
+            spot_finder.add_row(y, work.data() + static_cast<std::size_t>(y) * n, n, threshold);
+    }
+
+    // 4. Spots: the main one has the largest flux above threshold.
+    const std::span<const Spot> spots = spot_finder.finish();
+    const Spot* main = nullptr;
+    long beam_pixels_all = 0;
+    for (const Spot& s : spots) {
+        beam_pixels_all += s.pixels;
+        if (!main || s.s0 > main->s0) main = &s;
+    }
+    const Spot* second = nullptr;
+    int counted = 0;
+    for (const Spot& s : spots) {
+        if (s.pixels < opt.min_spot_pixels || !(s.s0 >= opt.spot_min_fraction * main->s0)) continue;
+        ++counted;
+        if (&s != main && (!second || s.s0 > second->s0)) second = &s;
+    }
+    st.spots = counted;
+    st.beam_pixels = main ? main->pixels : 0;
+
+    // 5. Integration window, started from the main spot's thresholded moments.
+    Moments mo;
+    if (main && main->s0 > 0) {
+        mo.s0 = main->s0;
+        mo.cx = main->sx / main->s0;
+        mo.cy = main->sy / main->s0;
+        mo.vxx = std::max(0.25, main->sxx / main->s0 - mo.cx * mo.cx);
+        mo.vyy = std::max(0.25, main->syy / main->s0 - mo.cy * mo.cy);
+        mo.ok = true;
+    }
+    Rect win{0, 0, n, m};
+    pedestal = 0;
+    if (opt.window && mo.ok) {
+        win = window_around(mo);
+        mo = iterate_window(win, mo, threshold, st.window_iterations);
+        // ISO 11146-3 asks for the baseline to be zero inside the window; the border estimate is
+        // only good to a fraction of a count, and a 0.3-count offset already moves the second
+        // moment of a small spot by percents. The pixels outside the window are the best
+        // witnesses of what is left: their clipped mean is the residual pedestal.
+        if (mo.ok && opt.background != BackgroundMethod::none) {
+            pedestal = outside_pedestal(win, noise);
+            if (pedestal != 0) mo = iterate_window(win, mo, threshold, st.window_iterations);
+        }
+    } else {
+        mo = window_moments(win, threshold, true);
+        st.window_iterations = 1;
+    }
+    st.background = bg.level + pedestal;
+    st.window = Rect{rx + win.x0, ry + win.y0, rx + win.x1, ry + win.y1};
+    st.flux = mo.s0;
+    st.peak -= pedestal;
+    st.snr = noise > 0 ? st.peak / noise : st.snr;
+    st.centroid_x = rx + mo.cx;
+    st.centroid_y = ry + mo.cy;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    st.sigma_x = mo.vxx > 0 ? std::sqrt(mo.vxx) : nan;
+    st.sigma_y = mo.vyy > 0 ? std::sqrt(mo.vyy) : nan;
+    st.covariance_xy = mo.vxy;
+    st.sigma_xy = mo.ok ? mo.vxy / std::sqrt(mo.vxx * mo.vyy) : nan;
+
+    // 6. Projections' Gaussian fits.
+    st.fit_sigma_x = st.fit_sigma_y = st.fit_centroid_x = st.fit_centroid_y = nan;
+    if (opt.gaussian_fit && mo.ok) {
+        const ProfileFit fx = fit_gaussian_profile(proj_x, win.x0, mo.cx, std::sqrt(mo.vxx));
+        const ProfileFit fy = fit_gaussian_profile(proj_y, win.y0, mo.cy, std::sqrt(mo.vyy));
+        st.fit_ok = fx.ok && fy.ok;
+        if (fx.ok) {
+            st.fit_sigma_x = fx.sigma;
+            st.fit_centroid_x = rx + fx.center;
+        }
+        if (fy.ok) {
+            st.fit_sigma_y = fy.sigma;
+            st.fit_centroid_y = ry + fy.center;
+        }
+    }
+
+    // 7. Quality labels.
+    auto active = [&](Label l) { return opt.on(l) != LabelEffect::ignore; };
+    QualityLabel* L = st.labels.data();
+    if (check_sat && saturated > 0) {
+        const double frac =
+            static_cast<double>(saturated) / static_cast<double>(std::max<long>(1, beam_pixels_all));
+        if (frac > opt.saturated_fraction)
+            set_reason(
+                L[int(Label::saturated)],
+                "%ld pixels (%.3g %% of the %ld above threshold) at or above the saturation level %.6g",
+                saturated, 100 * frac, beam_pixels_all, full_scale);
+    }
+    bool no_beam = false;
+    if (active(Label::no_beam)) {
+        if (!(st.snr >= opt.min_snr)) {
+            set_reason(L[int(Label::no_beam)],
+                       "peak/noise %.3g is below min_snr %.3g (peak %.4g, noise %.4g counts)", st.snr,
+                       opt.min_snr, st.peak, st.noise);
+            no_beam = true;
+        } else if (!mo.ok) {
+            set_reason(L[int(Label::no_beam)],
+                       "the beam's second moments are not positive in the integration window (flux %.4g)",
+                       mo.s0);
+            no_beam = true;
+        }
+    }
+    if (!no_beam && active(Label::too_few_pixels) && st.beam_pixels < opt.min_beam_pixels)
+        set_reason(L[int(Label::too_few_pixels)],
+                   "the beam has %d pixels above threshold %.4g (min_beam_pixels %d)", st.beam_pixels,
+                   static_cast<double>(threshold), opt.min_beam_pixels);
+    if (!no_beam && active(Label::multiple_spots) && counted > 1 && second)
+        set_reason(
+            L[int(Label::multiple_spots)],
+            "%d spots above threshold; the second, at (%.0f, %.0f), carries %.3g %% of the main spot's flux",
+            counted, rx + second->sx / second->s0, ry + second->sy / second->s0, 100 * second->s0 / main->s0);
+    if (!no_beam && active(Label::clipped) && main) {
+        const int c = opt.clip_margin;
+        const char* edge = nullptr;
+        for (const Spot& s : spots) {
+            if (s.pixels < opt.min_spot_pixels || !(s.s0 >= opt.spot_min_fraction * main->s0)) continue;
+            if (s.x0 <= c)
+                edge = "left";
+            else if (s.x1 >= n - 1 - c)
+                edge = "right";
+            else if (s.y0 <= c)
+                edge = "top";
+            else if (s.y1 >= m - 1 - c)
+                edge = "bottom";
+            if (edge) break;
+        }
+        if (edge)
+            set_reason(L[int(Label::clipped)], "the beam touches the %s edge of the roi [%d, %d, %d, %d]",
+                       edge, rx, ry, n, m);
+    }
+    st.valid = true;
+    for (const QualityLabel& l : st.labels)
+        if (l.fired && l.effect == LabelEffect::invalid) st.valid = false;
+    return st;
+}
+
+std::string BeamStats::reasons() const {
+    std::string out;
+    for (const QualityLabel& l : labels) {
+        if (!l.fired) continue;
+        if (!out.empty()) out += "; ";
+        out += std::string(to_string(l.kind)) + ": " + l.reason;
+    }
+    return out;
+}
+
+Analyzer::Analyzer(AnalysisOptions options) : impl_(std::make_unique<Impl>()) {
+    set_options(options);
+}
+Analyzer::~Analyzer() = default;
+Analyzer::Analyzer(Analyzer&&) noexcept = default;
+Analyzer& Analyzer::operator=(Analyzer&&) noexcept = default;
+
+void Analyzer::set_options(const AnalysisOptions& options) {
+    validate(options);
+    impl_->opt = options;
+}
+
+const AnalysisOptions& Analyzer::options() const {
+    return impl_->opt;
+}
+
+void Analyzer::set_dark_frame(const ImageView& d) {
+    if (!d.data || d.width <= 0 || d.height <= 0) throw InvalidInput("image analysis: empty dark frame");
+    const RowReader rd = reader_for(d.type);
+    impl_->dark.resize(static_cast<std::size_t>(d.width) * static_cast<std::size_t>(d.height));
+    for (int y = 0; y < d.height; ++y)
+        rd(d, y, 0, d.width, impl_->dark.data() + static_cast<std::size_t>(y) * d.width, nullptr, 0);
+    impl_->dark_w = d.width;
+    impl_->dark_h = d.height;
+}
+
+void Analyzer::clear_dark_frame() {
+    impl_->dark.clear();
+    impl_->dark_w = impl_->dark_h = 0;
+}
+
+bool Analyzer::has_dark_frame() const {
+    return !impl_->dark.empty();
+}
+
+BeamStats Analyzer::analyze(const ImageView& frame) {
+    return impl_->analyze(frame);
+}
+
+BeamStats analyze(const ImageView& frame, const AnalysisOptions& options) {
+    Analyzer a(options);
+    return a.analyze(frame);
+}
+
+}  // namespace alignd::imaging

@@ -1,0 +1,89 @@
+#include "core/imaging/spots.h"
+
+#include <algorithm>
+
+namespace alignd::imaging {
+
+void SpotFinder::begin() {
+    runs_.clear();
+    spots_.clear();
+    prev_begin_ = prev_end_ = 0;
+    prev_y_ = -2;
+}
+
+int SpotFinder::find(int i) {
+    while (runs_[i].parent != i) {
+        runs_[i].parent = runs_[runs_[i].parent].parent;  // path halving
+        i = runs_[i].parent;
+    }
+    return i;
+}
+
+void SpotFinder::add_row(int y, const float* row, int n, float threshold) {
+    const int begin = static_cast<int>(runs_.size());
+    int x = 0;
+    while (x < n) {
+        while (x < n && !(row[x] > threshold)) ++x;
+        if (x == n) break;
+        Run r{y, x, x, begin, 0, 0, 0, row[x]};
+        for (; x < n && row[x] > threshold; ++x) {
+            const double w = row[x], xd = x;
+            r.s0 += w;
+            r.s1 += w * xd;
+            r.s2 += w * xd * xd;
+            r.peak = std::max(r.peak, row[x]);
+        }
+        r.x1 = x - 1;
+        r.parent = static_cast<int>(runs_.size());
+        runs_.push_back(r);
+    }
+    const int end = static_cast<int>(runs_.size());
+    // Union with the runs of the row above that touch (8-connectivity: overlap after widening by 1).
+    if (prev_y_ == y - 1) {
+        int j = prev_begin_;
+        for (int i = begin; i < end; ++i) {
+            while (j < prev_end_ && runs_[j].x1 < runs_[i].x0 - 1) ++j;
+            for (int k = j; k < prev_end_ && runs_[k].x0 <= runs_[i].x1 + 1; ++k) {
+                const int a = find(i), b = find(k);
+                if (a != b) runs_[std::max(a, b)].parent = std::min(a, b);
+            }
+        }
+    }
+    prev_begin_ = begin;
+    prev_end_ = end;
+    prev_y_ = y;
+}
+
+std::span<const Spot> SpotFinder::finish() {
+    spots_.clear();
+    slot_.assign(runs_.size(), -1);
+    for (int i = 0; i < static_cast<int>(runs_.size()); ++i) {
+        const int root = find(i);
+        if (slot_[root] < 0) {
+            slot_[root] = static_cast<int>(spots_.size());
+            Spot s;
+            s.x0 = runs_[i].x0;
+            s.x1 = runs_[i].x1;
+            s.y0 = s.y1 = runs_[i].y;
+            spots_.push_back(s);
+        }
+        Spot& s = spots_[slot_[root]];
+        const Run& r = runs_[i];
+        const double yd = r.y;
+        s.pixels += r.x1 - r.x0 + 1;
+        s.s0 += r.s0;
+        s.sx += r.s1;
+        s.sy += yd * r.s0;
+        s.sxx += r.s2;
+        s.syy += yd * yd * r.s0;
+        s.sxy += yd * r.s1;
+        s.peak = std::max(s.peak, r.peak);
+        s.x0 = std::min(s.x0, r.x0);
+        s.x1 = std::max(s.x1, r.x1);
+        s.y0 = std::min(s.y0, r.y);
+        s.y1 = std::max(s.y1, r.y);
+    }
+    return spots_;
+}
+
+}  // namespace alignd::imaging

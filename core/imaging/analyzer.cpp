@@ -154,6 +154,9 @@ struct Analyzer::Impl {
     double residual_scale();
     Moments window_moments(const Rect& r, float threshold, bool keep_projections);
     double outside_pedestal(const Rect& win, double noise);
+    void project(const Rect& r, float threshold);
+    bool fit_profiles(Rect r, float threshold, ProfileFit& fx, ProfileFit& fy, double cx, double cy,
+                      double sx, double sy);
     Moments iterate_window(Rect& win, Moments mo, float threshold, int& iterations);
     double pedestal = 0;  // residual background found outside the window, subtracted by window_moments
     Rect window_around(const Moments& mo) const;
@@ -202,8 +205,19 @@ Plane Analyzer::Impl::border_background(double& noise) {
         const double top = strip_median(0, strip_end[0]), bottom = strip_median(strip_end[0], strip_end[1]);
         const double left = strip_median(strip_end[1], strip_end[2]),
                      right = strip_median(strip_end[2], strip_end[3]);
-        p.gx = (right - left) / ((n - 1 - half) - half);
-        p.gy = (bottom - top) / ((m - 1 - half) - half);
+        // A gradient is kept only when the strips disagree by more than three standard errors of
+        // their difference (median: 1.2533 sigma / sqrt(N)); a noise-born tilt would otherwise move
+        // the centroid of a large window by a tenth of a pixel.
+        std::span<float> all(samples.data(), samples.size());
+        tmp.assign(samples.begin(), samples.end());
+        const double sig = robust::mad_sigma(tmp, robust::median(all));
+        const double se_lr =
+            1.2533 * sig *
+            std::sqrt(1.0 / double(strip_end[2] - strip_end[1]) + 1.0 / double(strip_end[3] - strip_end[2]));
+        const double se_tb =
+            1.2533 * sig * std::sqrt(1.0 / double(strip_end[0]) + 1.0 / double(strip_end[1] - strip_end[0]));
+        if (std::fabs(right - left) > 3 * se_lr) p.gx = (right - left) / ((n - 1 - half) - half);
+        if (std::fabs(bottom - top) > 3 * se_tb) p.gy = (bottom - top) / ((m - 1 - half) - half);
     }
     // Residuals about the plane: their median is the level, their MAD the noise.
     std::size_t i = 0;
@@ -383,6 +397,48 @@ double Analyzer::Impl::outside_pedestal(const Rect& win, double noise) {
     return robust::clipped_mean(samples, 0.0, noise);
 }
 
+void Analyzer::Impl::project(const Rect& r, float threshold) {
+    const int w = r.width(), h = r.height();
+    col.setZero(w);
+    proj_y.resize(static_cast<std::size_t>(h));
+    for (int y = r.y0; y < r.y1; ++y) {
+        Eigen::Map<const Eigen::ArrayXf> row(work.data() + static_cast<std::size_t>(y) * n + r.x0, w);
+        if (opt.threshold_moments) {
+            const auto kept = (row > threshold).select(row, Eigen::ArrayXf::Zero(w));
+            col += kept;
+            proj_y[static_cast<std::size_t>(y - r.y0)] = kept.sum();
+        } else {
+            col += row;
+            proj_y[static_cast<std::size_t>(y - r.y0)] = row.sum() - pedestal * w;
+        }
+    }
+    proj_x.resize(static_cast<std::size_t>(w));
+    for (int i = 0; i < w; ++i) proj_x[i] = col[i] - (opt.threshold_moments ? 0.0 : pedestal * h);
+}
+
+bool Analyzer::Impl::fit_profiles(Rect r, float threshold, ProfileFit& fx, ProfileFit& fy, double cx,
+                                  double cy, double sx, double sy) {
+    // The fit chooses its own window (window_widths x 4 sigma of the fit, refitted once), so a
+    // noisy moment estimate at low SNR cannot drag it away.
+    for (int pass = 0; pass < 3; ++pass) {
+        project(r, threshold);
+        fx = fit_gaussian_profile(proj_x, r.x0, cx, sx);
+        fy = fit_gaussian_profile(proj_y, r.y0, cy, sy);
+        if (!fx.ok || !fy.ok) return false;
+        Moments g;
+        g.cx = cx = fx.center;
+        g.cy = cy = fy.center;
+        g.vxx = fx.sigma * fx.sigma;
+        g.vyy = fy.sigma * fy.sigma;
+        sx = fx.sigma;
+        sy = fy.sigma;
+        const Rect nr = window_around(g);
+        if (nr.x0 == r.x0 && nr.x1 == r.x1 && nr.y0 == r.y0 && nr.y1 == r.y1) break;
+        r = nr;
+    }
+    return true;
+}
+
 Moments Analyzer::Impl::iterate_window(Rect& win, Moments mo, float threshold, int& iterations) {
     Rect before = win;  // detects a 2-cycle between two windows a pixel apart
     for (int it = 1; it <= opt.window_max_iterations; ++it) {
@@ -407,6 +463,10 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
     if (!f.data || f.width <= 0 || f.height <= 0)
         throw InvalidInput("image analysis: empty frame (" + std::to_string(f.width) + "x" +
                            std::to_string(f.height) + ")");
+    if (!dark.empty() && (dark_w != f.width || dark_h != f.height))
+        throw InvalidInput("image analysis: dark frame is " + std::to_string(dark_w) + "x" +
+                           std::to_string(dark_h) + ", the frame " + std::to_string(f.width) + "x" +
+                           std::to_string(f.height));
     const Roi& roi = opt.roi;
     rx = roi.x;
     ry = roi.y;
@@ -417,10 +477,6 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
                            ", " + std::to_string(roi.width) + ", " + std::to_string(roi.height) +
                            "] is outside the " + std::to_string(f.width) + "x" + std::to_string(f.height) +
                            " frame");
-    if (!dark.empty() && (dark_w != f.width || dark_h != f.height))
-        throw InvalidInput("image analysis: dark frame is " + std::to_string(dark_w) + "x" +
-                           std::to_string(dark_h) + ", the frame " + std::to_string(f.width) + "x" +
-                           std::to_string(f.height));
     if (opt.background == BackgroundMethod::border && 2 * opt.border_width >= std::min(n, m))
         throw InvalidInput("image analysis: border_width " + std::to_string(opt.border_width) +
                            " leaves no interior in a " + std::to_string(n) + "x" + std::to_string(m) +
@@ -573,6 +629,7 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
         mo.vyy = std::max(0.25, main->syy / main->s0 - mo.cy * mo.cy);
         mo.ok = true;
     }
+    const Moments start = mo;
     Rect win{0, 0, n, m};
     pedestal = 0;
     if (opt.window && mo.ok) {
@@ -603,12 +660,13 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
     st.covariance_xy = mo.vxy;
     st.sigma_xy = mo.ok ? mo.vxy / std::sqrt(mo.vxx * mo.vyy) : nan;
 
-    // 6. Projections' Gaussian fits.
+    // 6. Projections' Gaussian fits, started from the main spot (stable at low SNR) or the moments.
     st.fit_sigma_x = st.fit_sigma_y = st.fit_centroid_x = st.fit_centroid_y = nan;
-    if (opt.gaussian_fit && mo.ok) {
-        const ProfileFit fx = fit_gaussian_profile(proj_x, win.x0, mo.cx, std::sqrt(mo.vxx));
-        const ProfileFit fy = fit_gaussian_profile(proj_y, win.y0, mo.cy, std::sqrt(mo.vyy));
-        st.fit_ok = fx.ok && fy.ok;
+    if (opt.gaussian_fit && (start.ok || mo.ok)) {
+        const Moments& s0 = start.ok ? start : mo;
+        ProfileFit fx, fy;
+        st.fit_ok = fit_profiles(opt.window ? window_around(s0) : Rect{0, 0, n, m}, threshold, fx, fy, s0.cx,
+                                 s0.cy, std::sqrt(s0.vxx), std::sqrt(s0.vyy));
         if (fx.ok) {
             st.fit_sigma_x = fx.sigma;
             st.fit_centroid_x = rx + fx.center;

@@ -72,15 +72,21 @@ struct AnalysisOptions {
     bool gaussian_fit = true;  // Gaussian + pedestal fit of the x and y projections
 
     // Quality labels.
-    double saturation_level = 0.0;  // raw counts; 0: the pixel type's full scale (none for floats)
-    double saturated_fraction =
-        0.0;                  // saturated fires when more than this fraction of beam pixels is saturated
-    int clip_margin = 0;      // clipped fires when a beam pixel is within this many pixels of the ROI edge
-    int min_spot_pixels = 4;  // a connected component above threshold smaller than this is noise
-    double spot_min_fraction =
-        0.02;                 // a second spot counts when its flux is at least this fraction of the main one
-    double min_snr = 8.0;     // no_beam fires when peak / noise is below this
-    int min_beam_pixels = 8;  // too_few_pixels fires when the main spot has fewer pixels
+    // Raw counts at which a pixel is saturated; 0: the pixel type's full scale (none for floats).
+    double saturation_level = 0.0;
+    // saturated fires when more than this fraction of the pixels above threshold is saturated
+    // (hot pixels that rejection replaced do not count).
+    double saturated_fraction = 0.001;
+    // clipped fires when a spot's pixel above threshold is within this many pixels of the ROI edge.
+    int clip_margin = 0;
+    // A connected component above threshold with fewer pixels is noise, not a spot.
+    int min_spot_pixels = 4;
+    // A second spot counts when its flux is at least this fraction of the main spot's.
+    double spot_min_fraction = 0.02;
+    // no_beam fires when peak / noise is below this.
+    double min_snr = 8.0;
+    // too_few_pixels fires when the main spot has fewer pixels above threshold.
+    int min_beam_pixels = 8;
 
     std::array<LabelEffect, kLabelCount> effect{LabelEffect::invalid, LabelEffect::invalid,
                                                 LabelEffect::invalid, LabelEffect::invalid,

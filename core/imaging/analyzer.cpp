@@ -129,7 +129,7 @@ struct Analyzer::Impl {
     std::vector<float> samples, tmp;        // background and residual samples
     std::vector<float> xs, xs2;             // window column coordinates and their squares
     std::vector<double> proj_x, proj_y;
-    Eigen::ArrayXf col;
+    std::vector<float> col_buf;  // column sums of the window (a vector: keeps its capacity)
     SpotFinder spot_finder;
 
     // Per-frame state.
@@ -313,10 +313,9 @@ Moments Analyzer::Impl::window_moments(const Rect& r, float threshold, bool keep
         xs2[i] = xs[i] * xs[i];
     }
     Eigen::Map<const Eigen::ArrayXf> X(xs.data(), w), X2(xs2.data(), w);
-    if (keep_projections) {
-        col.setZero(w);
-        proj_y.resize(static_cast<std::size_t>(r.height()));
-    }
+    col_buf.assign(static_cast<std::size_t>(w), 0.0f);
+    Eigen::Map<Eigen::ArrayXf> col(col_buf.data(), w);
+    if (keep_projections) proj_y.resize(static_cast<std::size_t>(r.height()));
     double S0 = 0, Sx = 0, Sxx = 0, Sy = 0, Syy = 0, Sxy = 0;
     for (int y = r.y0; y < r.y1; ++y) {
         Eigen::Map<const Eigen::ArrayXf> row(work.data() + static_cast<std::size_t>(y) * n + r.x0, w);
@@ -382,6 +381,7 @@ double Analyzer::Impl::outside_pedestal(const Rect& win, double noise) {
     if (outside < 256) return 0;
     const std::size_t stride = std::max<std::size_t>(1, outside / 65536);
     samples.clear();
+    samples.reserve(std::min<std::size_t>(static_cast<std::size_t>(n) * m, 2 * 65536 + 2));
     std::size_t k = 0;
     for (int y = 0; y < m; ++y) {
         const float* row = work.data() + static_cast<std::size_t>(y) * n;
@@ -399,7 +399,8 @@ double Analyzer::Impl::outside_pedestal(const Rect& win, double noise) {
 
 void Analyzer::Impl::project(const Rect& r, float threshold) {
     const int w = r.width(), h = r.height();
-    col.setZero(w);
+    col_buf.assign(static_cast<std::size_t>(w), 0.0f);
+    Eigen::Map<Eigen::ArrayXf> col(col_buf.data(), w);
     proj_y.resize(static_cast<std::size_t>(h));
     for (int y = r.y0; y < r.y1; ++y) {
         Eigen::Map<const Eigen::ArrayXf> row(work.data() + static_cast<std::size_t>(y) * n + r.x0, w);
@@ -515,6 +516,11 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
         ring[k].resize(static_cast<std::size_t>(n) + 2);
         sat_ring[k].resize(static_cast<std::size_t>(n));
     }
+    // Window-sized buffers get their largest size (the ROI's) at once, so a window that grows
+    // later does not allocate.
+    for (auto* v : {&xs, &xs2, &col_buf}) v->reserve(static_cast<std::size_t>(n));
+    proj_x.reserve(static_cast<std::size_t>(n));
+    proj_y.reserve(static_cast<std::size_t>(m));
     lo.resize(static_cast<std::size_t>(n) + 2);
     mid.resize(lo.size());
     hi.resize(lo.size());
@@ -690,23 +696,24 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
                 saturated, 100 * frac, beam_pixels_all, full_scale);
     }
     bool no_beam = false;
-    if (active(Label::no_beam)) {
-        if (!(st.snr >= opt.min_snr)) {
-            set_reason(L[int(Label::no_beam)],
-                       "peak/noise %.3g is below min_snr %.3g (peak %.4g, noise %.4g counts)", st.snr,
-                       opt.min_snr, st.peak, st.noise);
-            no_beam = true;
-        } else if (!mo.ok) {
-            set_reason(L[int(Label::no_beam)],
-                       "the beam's second moments are not positive in the integration window (flux %.4g)",
-                       mo.s0);
-            no_beam = true;
-        }
+    if (active(Label::no_beam) && !(st.snr >= opt.min_snr)) {
+        set_reason(L[int(Label::no_beam)],
+                   "peak/noise %.3g is below min_snr %.3g (peak %.4g, noise %.4g counts)", st.snr,
+                   opt.min_snr, st.peak, st.noise);
+        no_beam = true;
     }
-    if (!no_beam && active(Label::too_few_pixels) && st.beam_pixels < opt.min_beam_pixels)
+    bool too_few = false;
+    if (!no_beam && active(Label::too_few_pixels) && st.beam_pixels < opt.min_beam_pixels) {
         set_reason(L[int(Label::too_few_pixels)],
                    "the beam has %d pixels above threshold %.4g (min_beam_pixels %d)", st.beam_pixels,
                    static_cast<double>(threshold), opt.min_beam_pixels);
+        too_few = true;
+    }
+    if (!no_beam && !too_few && !mo.ok && active(Label::no_beam)) {
+        set_reason(L[int(Label::no_beam)],
+                   "the beam's second moments are not positive in the integration window (flux %.4g)", mo.s0);
+        no_beam = true;
+    }
     if (!no_beam && active(Label::multiple_spots) && counted > 1 && second)
         set_reason(
             L[int(Label::multiple_spots)],

@@ -5,6 +5,12 @@
 namespace alignd::imaging {
 
 void SpotFinder::begin() {
+    // Room for a noisy frame's runs up front: growth after warm-up would be a per-frame allocation.
+    if (runs_.capacity() < 4096) {
+        runs_.reserve(4096);
+        slot_.reserve(4096);
+        spots_.reserve(4096);
+    }
     runs_.clear();
     spots_.clear();
     prev_begin_ = prev_end_ = 0;
@@ -56,6 +62,8 @@ void SpotFinder::add_row(int y, const float* row, int n, float threshold) {
 
 std::span<const Spot> SpotFinder::finish() {
     spots_.clear();
+    if (slot_.capacity() < runs_.size()) slot_.reserve(2 * runs_.size());
+    if (spots_.capacity() < runs_.size()) spots_.reserve(2 * runs_.size());
     slot_.assign(runs_.size(), -1);
     for (int i = 0; i < static_cast<int>(runs_.size()); ++i) {
         const int root = find(i);

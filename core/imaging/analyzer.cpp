@@ -98,6 +98,53 @@ inline float med3(float a, float b, float c) {
     return std::max(std::min(a, b), std::min(std::max(a, b), c));
 }
 
+// The 3x3 median by sorted columns (each column's sort is shared by three neighbouring pixels):
+// median9 = med3(max of the lows, med3 of the mids, min of the highs). Split into flat loops over
+// restrict pointers so the compiler vectorizes them.
+void sort_columns(const float* __restrict up, const float* __restrict cur, const float* __restrict down,
+                  int count, float* __restrict lo, float* __restrict mid, float* __restrict hi) {
+    for (int X = 0; X < count; ++X) {
+        const float a = up[X], b = cur[X], c = down[X];
+        const float l = std::min(a, b), h = std::max(a, b);
+        lo[X] = std::min(l, c);
+        hi[X] = std::max(h, c);
+        mid[X] = std::max(l, std::min(h, c));
+    }
+}
+
+// Writes the background-subtracted row with outliers replaced by their median; returns how many.
+// Hot: above the median by the contrast times the median's signal; dead: below it by half that (a
+// sampled Gaussian of sigma >= 1.5 px never has a pixel 0.56 x its neighbourhood median above that
+// median, nor one far below it). Eigen array expressions, because they vectorize where the
+// equivalent scalar loop does not once inlined. `margin` > 0 marks a replaced pixel.
+int replace_outliers(const float* lo, const float* mid, const float* hi, const float* v, const float* ramp,
+                     int n, float row_bg, float gx, float kr, float contrast, float* med_buf, float* out,
+                     float* margin) {
+    using A = Eigen::Map<const Eigen::ArrayXf>;
+    Eigen::Map<Eigen::ArrayXf> med(med_buf, n), o(out, n), mg(margin, n);
+    const A l0(lo, n), l1(lo + 1, n), l2(lo + 2, n), m0(mid, n), m1(mid + 1, n), m2(mid + 2, n);
+    const A h0(hi, n), h1(hi + 1, n), h2(hi + 2, n), val(v, n), x(ramp, n);
+    med = l0.max(l1).max(l2);                  // max of the lows
+    o = m0.min(m1).max(m0.max(m1).min(m2));    // med3 of the mids, o as scratch
+    mg = h0.min(h1).min(h2);                   // min of the highs, margin as scratch
+    med = med.min(o).max(med.max(o).min(mg));  // med3 of the three
+    o = row_bg + gx * x;                       // background
+    mg = (val - med).abs() - kr;
+    mg = mg.min(
+        ((val - med) - contrast * (med - o).abs()).max((med - val) - 0.5f * contrast * (med - o).abs()));
+    o = (mg > 0).select(med, val) - o;
+    return static_cast<int>((mg > 0).count());
+}
+
+int count_kept(const std::uint8_t* __restrict sat, const float* __restrict margin, int n) {
+    int count = 0;
+    if (margin)
+        for (int x = 0; x < n; ++x) count += sat[x] & static_cast<int>(margin[x] <= 0);
+    else
+        for (int x = 0; x < n; ++x) count += sat[x];
+    return count;
+}
+
 // Background b(x, y) = level + gx (x - xc) + gy (y - yc) in ROI-local coordinates.
 struct Plane {
     double level = 0, gx = 0, gy = 0, xc = 0, yc = 0;
@@ -122,12 +169,13 @@ struct Analyzer::Impl {
     int dark_w = 0, dark_h = 0;
 
     // Working buffers, sized on the first frame of a given ROI and reused after.
-    std::vector<float> work;                // ROI, background-subtracted, bad pixels replaced
-    std::vector<float> ring[3];             // raw - dark rows, padded by one pixel each side
-    std::vector<std::uint8_t> sat_ring[3];  // raw >= saturation level
-    std::vector<float> lo, mid, hi;         // sorted columns of the 3x3 neighbourhood
-    std::vector<float> samples, tmp;        // background and residual samples
-    std::vector<float> xs, xs2;             // window column coordinates and their squares
+    std::vector<float> work;                       // ROI, background-subtracted, bad pixels replaced
+    std::vector<float> ring[3];                    // raw - dark rows, padded by one pixel each side
+    std::vector<std::uint8_t> sat_ring[3];         // raw >= saturation level
+    std::vector<float> lo, mid, hi;                // sorted columns of the 3x3 neighbourhood
+    std::vector<float> med_row, margin_row, ramp;  // the row's medians, outlier margins, x = 0..n-1
+    std::vector<float> samples, tmp, bx, by;       // background and residual samples
+    std::vector<float> xs, xs2;                    // window column coordinates and their squares
     std::vector<double> proj_x, proj_y;
     std::vector<float> col_buf;  // column sums of the window (a vector: keeps its capacity)
     SpotFinder spot_finder;
@@ -166,28 +214,29 @@ struct Analyzer::Impl {
 Plane Analyzer::Impl::border_background(double& noise) {
     const int bw = opt.border_width;
     samples.clear();
-    tmp.resize(static_cast<std::size_t>(std::max(n, bw)));
-    // Strip order: top, bottom, left, right; each strip's samples are contiguous in `samples`.
+    bx.clear();
+    by.clear();
+    tmp.resize(static_cast<std::size_t>(n));
+    // Strips: top, bottom, left, right, each contiguous in `samples` (with its pixels' coordinates
+    // in bx, by), strided to at most about 16k samples per strip.
     std::size_t strip_end[4];
-    for (int y = 0; y < bw; ++y) {
-        load(y, tmp.data(), nullptr, 0, n);
-        samples.insert(samples.end(), tmp.begin(), tmp.begin() + n);
-    }
+    const int sx = std::max(1, n * bw / 16384);
+    const int sy = std::max(1, (m - 2 * bw) * bw / 16384);
+    auto take = [&](int y, int x0, int count, int stride) {
+        load(y, tmp.data(), nullptr, x0, count);
+        for (int i = (y % stride); i < count; i += stride) {
+            samples.push_back(tmp[i]);
+            bx.push_back(static_cast<float>(x0 + i));
+            by.push_back(static_cast<float>(y));
+        }
+    };
+    for (int y = 0; y < bw; ++y) take(y, 0, n, sx);
     strip_end[0] = samples.size();
-    for (int y = m - bw; y < m; ++y) {
-        load(y, tmp.data(), nullptr, 0, n);
-        samples.insert(samples.end(), tmp.begin(), tmp.begin() + n);
-    }
+    for (int y = m - bw; y < m; ++y) take(y, 0, n, sx);
     strip_end[1] = samples.size();
-    for (int y = bw; y < m - bw; ++y) {
-        load(y, tmp.data(), nullptr, 0, bw);
-        samples.insert(samples.end(), tmp.begin(), tmp.begin() + bw);
-    }
+    for (int y = bw; y < m - bw; y += sy) take(y, 0, bw, 1);
     strip_end[2] = samples.size();
-    for (int y = bw; y < m - bw; ++y) {
-        load(y, tmp.data(), nullptr, n - bw, bw);
-        samples.insert(samples.end(), tmp.begin(), tmp.begin() + bw);
-    }
+    for (int y = bw; y < m - bw; y += sy) take(y, n - bw, bw, 1);
     strip_end[3] = samples.size();
 
     Plane p;
@@ -196,11 +245,10 @@ Plane Analyzer::Impl::border_background(double& noise) {
     const double half = 0.5 * (bw - 1);
     if (opt.background_plane && m - 2 * bw >= 1) {
         // The strip medians sit at the strips' centre lines; their differences give the gradient.
-        std::vector<float>& s = tmp;
         auto strip_median = [&](std::size_t a, std::size_t b) {
-            s.assign(samples.begin() + static_cast<std::ptrdiff_t>(a),
-                     samples.begin() + static_cast<std::ptrdiff_t>(b));
-            return robust::median(s);
+            tmp.assign(samples.begin() + static_cast<std::ptrdiff_t>(a),
+                       samples.begin() + static_cast<std::ptrdiff_t>(b));
+            return robust::median(tmp);
         };
         const double top = strip_median(0, strip_end[0]), bottom = strip_median(strip_end[0], strip_end[1]);
         const double left = strip_median(strip_end[1], strip_end[2]),
@@ -208,29 +256,21 @@ Plane Analyzer::Impl::border_background(double& noise) {
         // A gradient is kept only when the strips disagree by more than three standard errors of
         // their difference (median: 1.2533 sigma / sqrt(N)); a noise-born tilt would otherwise move
         // the centroid of a large window by a tenth of a pixel.
-        std::span<float> all(samples.data(), samples.size());
         tmp.assign(samples.begin(), samples.end());
-        const double sig = robust::mad_sigma(tmp, robust::median(all));
+        const double med_all = robust::median(tmp);
+        const double sig = robust::mad_sigma(tmp, med_all);
+        auto se = [&](std::size_t a, std::size_t b) {
+            return 1.0 / static_cast<double>(std::max<std::size_t>(1, b - a));
+        };
         const double se_lr =
-            1.2533 * sig *
-            std::sqrt(1.0 / double(strip_end[2] - strip_end[1]) + 1.0 / double(strip_end[3] - strip_end[2]));
-        const double se_tb =
-            1.2533 * sig * std::sqrt(1.0 / double(strip_end[0]) + 1.0 / double(strip_end[1] - strip_end[0]));
+            1.2533 * sig * std::sqrt(se(strip_end[1], strip_end[2]) + se(strip_end[2], strip_end[3]));
+        const double se_tb = 1.2533 * sig * std::sqrt(se(0, strip_end[0]) + se(strip_end[0], strip_end[1]));
         if (std::fabs(right - left) > 3 * se_lr) p.gx = (right - left) / ((n - 1 - half) - half);
         if (std::fabs(bottom - top) > 3 * se_tb) p.gy = (bottom - top) / ((m - 1 - half) - half);
     }
-    // Residuals about the plane: their median is the level, their MAD the noise.
-    std::size_t i = 0;
-    auto sub = [&](std::size_t end, auto coord) {
-        for (std::size_t k = 0; i < end; ++i, ++k) {
-            const auto [x, y] = coord(k);
-            samples[i] -= static_cast<float>(p.gx * (x - p.xc) + p.gy * (y - p.yc));
-        }
-    };
-    sub(strip_end[0], [&](std::size_t k) { return std::pair<double, double>(k % n, k / n); });
-    sub(strip_end[1], [&](std::size_t k) { return std::pair<double, double>(k % n, m - bw + k / n); });
-    sub(strip_end[2], [&](std::size_t k) { return std::pair<double, double>(k % bw, bw + k / bw); });
-    sub(strip_end[3], [&](std::size_t k) { return std::pair<double, double>(n - bw + k % bw, bw + k / bw); });
+    // Residuals about the plane: their median and MAD give the noise, their clipped mean the level.
+    for (std::size_t i = 0; i < samples.size(); ++i)
+        samples[i] -= static_cast<float>(p.gx * (bx[i] - p.xc) + p.gy * (by[i] - p.yc));
     const double med = robust::median(samples);
     tmp.assign(samples.begin(), samples.end());
     noise = robust::mad_sigma(tmp, med);
@@ -375,23 +415,19 @@ Moments Analyzer::Impl::window_moments(const Rect& r, float threshold, bool keep
 }
 
 double Analyzer::Impl::outside_pedestal(const Rect& win, double noise) {
-    // Up to about 64k cleaned pixels of the ROI outside the window, evenly strided.
+    // About 64k cleaned pixels of the ROI outside the window, on an even grid.
     const std::size_t outside =
         static_cast<std::size_t>(n) * m - static_cast<std::size_t>(win.width()) * win.height();
     if (outside < 256) return 0;
-    const std::size_t stride = std::max<std::size_t>(1, outside / 65536);
+    const int step = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(outside) / 65536.0)));
     samples.clear();
-    samples.reserve(std::min<std::size_t>(static_cast<std::size_t>(n) * m, 2 * 65536 + 2));
-    std::size_t k = 0;
-    for (int y = 0; y < m; ++y) {
+    samples.reserve(std::min<std::size_t>(static_cast<std::size_t>(n) * m, 4 * 65536));
+    for (int y = step / 2; y < m; y += step) {
         const float* row = work.data() + static_cast<std::size_t>(y) * n;
         const bool in_rows = y >= win.y0 && y < win.y1;
-        for (int x = 0; x < n; ++x) {
-            if (in_rows && x >= win.x0 && x < win.x1) {
-                x = win.x1 - 1;
-                continue;
-            }
-            if (k++ % stride == 0) samples.push_back(row[x]);
+        for (int x = step / 2; x < n; x += step) {
+            if (in_rows && x >= win.x0 && x < win.x1) continue;
+            samples.push_back(row[x]);
         }
     }
     return robust::clipped_mean(samples, 0.0, noise);
@@ -524,6 +560,12 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
     lo.resize(static_cast<std::size_t>(n) + 2);
     mid.resize(lo.size());
     hi.resize(lo.size());
+    med_row.resize(static_cast<std::size_t>(n));
+    margin_row.resize(static_cast<std::size_t>(n));
+    if (ramp.size() != static_cast<std::size_t>(n)) {
+        ramp.resize(static_cast<std::size_t>(n));
+        for (int x = 0; x < n; ++x) ramp[x] = static_cast<float>(x);
+    }
     const bool threshold_known = opt.threshold != ThresholdMethod::peak_fraction;
     float threshold = opt.threshold == ThresholdMethod::noise ? static_cast<float>(opt.threshold_k * noise)
                                                               : -std::numeric_limits<float>::infinity();
@@ -551,39 +593,13 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
         const float row_bg = static_cast<float>(bg.at(0, y));
         const float gx = static_cast<float>(bg.gx);
         if (reject) {
-            for (int X = 0; X < n + 2; ++X) {
-                const float a = up[X], b = cur[X], c = down[X];
-                const float l = std::min(a, b), h = std::max(a, b);
-                lo[X] = std::min(l, c);
-                hi[X] = std::max(h, c);
-                mid[X] = std::max(l, std::min(h, c));
-            }
-            // Median of 9 from sorted columns: med3(max of lows, med3 of mids, min of highs).
-            long rej = 0, sat_kept = 0;
-            for (int x = 0; x < n; ++x) {
-                const float med =
-                    med3(max3(lo[x], lo[x + 1], lo[x + 2]), med3(mid[x], mid[x + 1], mid[x + 2]),
-                         min3(hi[x], hi[x + 1], hi[x + 2]));
-                const float v = cur[x + 1];
-                const float b = row_bg + gx * static_cast<float>(x);
-                // Hot: above the median by the contrast times the median's signal; dead: below it
-                // by half that (a sampled Gaussian of sigma >= 1.5 px never has a pixel 0.56 x its
-                // neighbourhood median above that median, nor a pixel far below it).
-                const float r = v - med, s = std::fabs(med - b);
-                const bool bad = std::fabs(r) > kr && (r > contrast * s || -r > 0.5f * contrast * s);
-                out[x] = (bad ? med : v) - b;
-                rej += bad;
-                if (check_sat) sat_kept += sat[x] && !bad;
-            }
-            rejected += rej;
-            saturated += sat_kept;
+            sort_columns(up, cur, down, n + 2, lo.data(), mid.data(), hi.data());
+            rejected += replace_outliers(lo.data(), mid.data(), hi.data(), cur + 1, ramp.data(), n, row_bg,
+                                         gx, kr, contrast, med_row.data(), out, margin_row.data());
+            if (check_sat) saturated += count_kept(sat, margin_row.data(), n);
         } else {
-            long sat_kept = 0;
-            for (int x = 0; x < n; ++x) {
-                out[x] = cur[x + 1] - (row_bg + gx * static_cast<float>(x));
-                if (check_sat) sat_kept += sat[x];
-            }
-            saturated += sat_kept;
+            for (int x = 0; x < n; ++x) out[x] = cur[x + 1] - (row_bg + gx * static_cast<float>(x));
+            if (check_sat) saturated += count_kept(sat, nullptr, n);
         }
         const float row_max = Eigen::Map<const Eigen::ArrayXf>(out, n).maxCoeff();
         if (row_max > peak) {

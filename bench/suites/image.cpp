@@ -1,0 +1,77 @@
+// Suite "image": the full beam-analysis pipeline (dark-free, bad-pixel rejection on, border
+// background, noise threshold, ISO window, projection fits, labels) on one core, against a plain
+// memory pass over the same frame measured in the same run. Target: 2048x2048 uint16 under 20 ms
+// and within 10x of the memory pass.
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "bench/bench.h"
+#include "core/imaging/analyzer.h"
+
+namespace alignd::bench {
+namespace {
+
+// A camera-like frame: Gaussian beam (sigma 4 % of the width), background 100 counts with
+// photon-like noise, 0.1 % hot pixels at full scale.
+template <class T>
+std::vector<T> beam_frame(int w, int h, double full_scale, std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> normal(0, 1);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::vector<T> img(static_cast<std::size_t>(w) * h);
+    const double sx = 0.04 * w, sy = 0.03 * w, cx = 0.52 * w, cy = 0.47 * h;
+    const double amp = 0.6 * full_scale - 100, bg = std::min(100.0, 0.1 * full_scale);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const double dx = (x - cx) / sx, dy = (y - cy) / sy;
+            const double mean = bg + amp * std::exp(-0.5 * (dx * dx + dy * dy));
+            double v = mean + std::sqrt(mean) * normal(rng);
+            if (u(rng) < 0.001) v = full_scale;
+            img[static_cast<std::size_t>(y) * w + x] = static_cast<T>(std::clamp(v, 0.0, full_scale));
+        }
+    return img;
+}
+
+template <class T>
+void run_case(const char* name, int w, int h, int reps) {
+    const double full_scale = static_cast<double>(std::numeric_limits<T>::max());
+    const std::vector<T> img = beam_frame<T>(w, h, full_scale, 1);
+    const imaging::ImageView v = imaging::view(img.data(), w, h);
+    imaging::Analyzer analyzer;
+    imaging::BeamStats st = analyzer.analyze(v);  // warm-up: buffers sized here
+    const double t_analyze = median_seconds([&] { st = analyzer.analyze(v); }, reps);
+    // The baseline: one read of every pixel, summed so it cannot be optimized away.
+    std::uint64_t sink = 0;
+    const double t_pass = median_seconds(
+        [&] { sink += std::accumulate(img.begin(), img.end(), std::uint64_t{0}); }, std::max(reps, 5));
+    const double bytes = static_cast<double>(img.size() * sizeof(T));
+    JsonLine("image", name)
+        .add("width", w)
+        .add("height", h)
+        .add("ms_per_frame", t_analyze * 1e3)
+        .add("memory_pass_ms", t_pass * 1e3)
+        .add("memory_pass_GBps", bytes / t_pass / 1e9)
+        .add("ratio_to_memory_pass", t_analyze / t_pass)
+        .add("sigma_x", st.sigma_x)
+        .add("fit_sigma_x", st.fit_sigma_x)
+        .add("rejected_pixels", st.rejected_pixels)
+        .add("valid", st.valid)
+        .add("checksum_nonzero", sink != 0)
+        .print();
+}
+
+}  // namespace
+
+void bench_image(const Args& args) {
+    const int reps = args.quick ? 3 : 11;
+    run_case<std::uint8_t>("640x480_uint8", 640, 480, reps * 3);
+    run_case<std::uint16_t>("1024x1024_uint16", 1024, 1024, reps);
+    run_case<std::uint16_t>("2048x2048_uint16", 2048, 2048, reps);
+    run_case<std::uint16_t>("4096x4096_uint16", 4096, 4096, args.quick ? 2 : 5);
+}
+
+}  // namespace alignd::bench

@@ -3,6 +3,7 @@
 #include <exception>
 #include <iostream>
 
+#include "daemon/cmd_analyze.h"
 #include "epics/client.h"
 
 #ifndef ALIGND_VERSION
@@ -34,6 +35,7 @@ const std::vector<Subcommand>& subcommands() {
     static const std::vector<Subcommand> table{
         {"version", "print the version", cmd_version},
         {"demo", "run a full alignment on the embedded digital twin", cmd_demo},
+        {"analyze", "analyse a saved beam image (PNG, TIFF, .npy); prints one JSON object", cmd_analyze},
     };
     return table;
 }

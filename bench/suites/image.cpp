@@ -2,8 +2,12 @@
 // background, noise threshold, ISO window, projection fits, labels) on one core, against a plain
 // memory pass over the same frame measured in the same run. Target: 2048x2048 uint16 under 20 ms
 // and within 10x of the memory pass.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <ctime>
+#include <functional>
+#include <limits>
 #include <numeric>
 #include <random>
 #include <string>
@@ -36,6 +40,22 @@ std::vector<T> beam_frame(int w, int h, double full_scale, std::uint64_t seed) {
     return img;
 }
 
+// Median CPU time of this thread for fn(): on a shared machine wall time also counts the other
+// processes' turns, so both are reported.
+double median_cpu_seconds(const std::function<void()>& fn, int repeats) {
+    std::vector<double> t;
+    for (int i = 0; i < repeats; ++i) {
+        timespec a{}, b{};
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &a);
+        fn();
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
+        t.push_back(static_cast<double>(b.tv_sec - a.tv_sec) +
+                    1e-9 * static_cast<double>(b.tv_nsec - a.tv_nsec));
+    }
+    std::nth_element(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(t.size() / 2), t.end());
+    return t[t.size() / 2];
+}
+
 template <class T>
 void run_case(const char* name, int w, int h, int reps) {
     const double full_scale = static_cast<double>(std::numeric_limits<T>::max());
@@ -44,9 +64,12 @@ void run_case(const char* name, int w, int h, int reps) {
     imaging::Analyzer analyzer;
     imaging::BeamStats st = analyzer.analyze(v);  // warm-up: buffers sized here
     const double t_analyze = median_seconds([&] { st = analyzer.analyze(v); }, reps);
+    const double cpu_analyze = median_cpu_seconds([&] { st = analyzer.analyze(v); }, reps);
     // The baseline: one read of every pixel, summed so it cannot be optimized away.
     std::uint64_t sink = 0;
     const double t_pass = median_seconds(
+        [&] { sink += std::accumulate(img.begin(), img.end(), std::uint64_t{0}); }, std::max(reps, 5));
+    const double cpu_pass = median_cpu_seconds(
         [&] { sink += std::accumulate(img.begin(), img.end(), std::uint64_t{0}); }, std::max(reps, 5));
     const double bytes = static_cast<double>(img.size() * sizeof(T));
     JsonLine("image", name)
@@ -56,6 +79,10 @@ void run_case(const char* name, int w, int h, int reps) {
         .add("memory_pass_ms", t_pass * 1e3)
         .add("memory_pass_GBps", bytes / t_pass / 1e9)
         .add("ratio_to_memory_pass", t_analyze / t_pass)
+        .add("cpu_ms_per_frame", cpu_analyze * 1e3)
+        .add("cpu_memory_pass_ms", cpu_pass * 1e3)
+        .add("cpu_ratio", cpu_analyze / cpu_pass)
+        .add("target_2048_ms", 20.0)
         .add("sigma_x", st.sigma_x)
         .add("fit_sigma_x", st.fit_sigma_x)
         .add("rejected_pixels", st.rejected_pixels)

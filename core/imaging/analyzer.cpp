@@ -218,10 +218,10 @@ Plane Analyzer::Impl::border_background(double& noise) {
     by.clear();
     tmp.resize(static_cast<std::size_t>(n));
     // Strips: top, bottom, left, right, each contiguous in `samples` (with its pixels' coordinates
-    // in bx, by), strided to at most about 16k samples per strip.
+    // in bx, by), strided to about 4k samples per strip (the level is then known to ~sigma/128).
     std::size_t strip_end[4];
-    const int sx = std::max(1, n * bw / 16384);
-    const int sy = std::max(1, (m - 2 * bw) * bw / 16384);
+    const int sx = std::max(1, n * bw / 4096);
+    const int sy = std::max(1, (m - 2 * bw) * bw / 4096);
     auto take = [&](int y, int x0, int count, int stride) {
         load(y, tmp.data(), nullptr, x0, count);
         for (int i = (y % stride); i < count; i += stride) {

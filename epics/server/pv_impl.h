@@ -1,0 +1,42 @@
+// Internal: the shared state behind a SharedPV handle.
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "epics/server.h"
+#include "epics/server/notifier.h"
+#include "epics/server/pv_state.h"
+
+namespace alignd::epics {
+
+struct SharedPV::Impl {
+    NativeType type;
+    std::size_t max_count;
+
+    mutable std::mutex mu;
+    std::shared_ptr<const server::PvState> state;
+    Access access;
+    std::shared_ptr<const PutHandler> handler;
+    std::vector<std::weak_ptr<server::Listener>> listeners;
+
+    std::shared_ptr<const server::PvState> snapshot() const {
+        std::lock_guard lock(mu);
+        return state;
+    }
+    Access access_rules() const {
+        std::lock_guard lock(mu);
+        return access;
+    }
+    std::shared_ptr<const PutHandler> put_handler() const {
+        std::lock_guard lock(mu);
+        return handler;
+    }
+    void attach(const std::shared_ptr<server::Listener>& l);
+    // Replaces the state and tells every listener whose mask meets `events`.
+    void publish(std::shared_ptr<const server::PvState> next, std::uint16_t events);
+    void notify(std::uint16_t events);
+};
+
+}  // namespace alignd::epics

@@ -278,7 +278,15 @@ struct Server::Impl {
                 if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return;
                 return close_conn(fd, errno_text(), false);
             }
-            if (!c.circuit->rx_commit(std::size_t(n))) return close_conn(fd, c.circuit->reason(), true);
+            if (!c.circuit->rx_commit(std::size_t(n))) {
+                // Best effort: let the client see the error reply that explains the drop.
+                for (auto chunk = c.circuit->tx_front(); !chunk.empty(); chunk = c.circuit->tx_front()) {
+                    const ssize_t sent = ::send(fd, chunk.data(), chunk.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
+                    if (sent <= 0) break;
+                    c.circuit->tx_consumed(std::size_t(sent));
+                }
+                return close_conn(fd, c.circuit->reason(), true);
+            }
             if (std::size_t(n) < space.size()) return;
         }
     }

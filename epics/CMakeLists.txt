@@ -4,3 +4,8 @@ list(FILTER epics_sources EXCLUDE REGEX "/fuzz/")
 add_library(alignd_epics STATIC ${epics_sources})
 alignd_target_defaults(alignd_epics)
 target_link_libraries(alignd_epics PUBLIC alignd_core spdlog::spdlog Threads::Threads PRIVATE epics_ca)
+
+# The CA server message fuzzer (clang, -DALIGND_FUZZ=ON): epics/fuzz/.
+if(ALIGND_FUZZ)
+  add_subdirectory(fuzz)
+endif()

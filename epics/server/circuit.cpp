@@ -33,6 +33,7 @@ namespace {
 
 constexpr std::size_t kSmall = 64 * 1024;  // replies below this share one queue buffer
 constexpr std::size_t kRxChunk = 256 * 1024;
+constexpr std::size_t kRxMinFree = 64 * 1024;
 
 std::string payload_string(std::span<const std::uint8_t> p) {
     const auto* b = reinterpret_cast<const char*>(p.data());
@@ -69,8 +70,16 @@ bool Circuit::fail(std::string reason) {
 // ---- receive ---------------------------------------------------------------------------------
 
 std::span<std::uint8_t> Circuit::rx_space() {
-    if (rx_.size() - rx_len_ < kRxChunk) rx_.resize(std::max(rx_.size() * 2, rx_len_ + kRxChunk));
-    return {rx_.data() + rx_len_, rx_.size() - rx_len_};
+    // Grow geometrically in the bytes received, not per call (a large put arrives in pieces).
+    if (rx_cap_ - rx_len_ < kRxMinFree) resize_rx(std::max(rx_cap_ * 2, rx_len_ + kRxChunk));
+    return {rx_.get() + rx_len_, rx_cap_ - rx_len_};
+}
+
+void Circuit::resize_rx(std::size_t cap) {
+    std::unique_ptr<std::uint8_t[]> next(new std::uint8_t[cap]);
+    if (rx_len_ > 0) std::memcpy(next.get(), rx_.get(), rx_len_);
+    rx_ = std::move(next);
+    rx_cap_ = cap;
 }
 
 bool Circuit::rx_commit(std::size_t n) {
@@ -78,7 +87,7 @@ bool Circuit::rx_commit(std::size_t n) {
     std::size_t pos = 0;
     bool ok = true;
     while (ok && healthy_) {
-        const auto p = wire::parse_frame({rx_.data() + pos, rx_len_ - pos}, limits_.max_message);
+        const auto p = wire::parse_frame({rx_.get() + pos, rx_len_ - pos}, limits_.max_message);
         if (p.status == wire::Frame::Incomplete) break;
         if (p.status == wire::Frame::Malformed) {
             ok = fail("message with a payload size that is not a multiple of 8");
@@ -92,14 +101,11 @@ bool Circuit::rx_commit(std::size_t n) {
         pos += p.consumed;
     }
     if (pos > 0) {
-        std::memmove(rx_.data(), rx_.data() + pos, rx_len_ - pos);
+        std::memmove(rx_.get(), rx_.get() + pos, rx_len_ - pos);
         rx_len_ -= pos;
     }
-    // Give back memory a large put needed.
-    if (rx_len_ < kRxChunk && rx_.size() > 4 * kRxChunk) {
-        rx_.resize(2 * kRxChunk);
-        rx_.shrink_to_fit();
-    }
+    // Give back the memory a large put needed.
+    if (rx_len_ < kRxChunk && rx_cap_ > 4 * kRxChunk) resize_rx(kRxChunk);
     return ok && healthy_;
 }
 

@@ -71,6 +71,7 @@ private:
     };
 
     bool handle(const wire::Header& h, std::span<const std::uint8_t> payload);
+    void resize_rx(std::size_t cap);
     bool fail(std::string reason);
 
     void on_create(const wire::Header& h, std::span<const std::uint8_t> payload);
@@ -105,7 +106,8 @@ private:
     std::string user_;
     std::uint16_t client_minor_ = 0;
 
-    std::vector<std::uint8_t> rx_;
+    std::unique_ptr<std::uint8_t[]> rx_;  // uninitialized: a large put is not zeroed first
+    std::size_t rx_cap_ = 0;
     std::size_t rx_len_ = 0;
 
     std::deque<Out> out_;

@@ -30,7 +30,9 @@ std::string this_host() {
 
 }  // namespace
 
-TEST_CASE("pyepics reads every native type and DBR form and a 4 MiB array from the server") {
+// Hidden from discovery: tests/epics/tests.cmake declares these as their own CTest entries.
+TEST_CASE("pyepics reads every native type and DBR form and a 4 MiB array from the server",
+          "[.pyepics-caget]") {
     test::TestPVs pvs;
     std::string log;
     const int status = run_script(pvs, "caget_types.py", log);
@@ -39,7 +41,8 @@ TEST_CASE("pyepics reads every native type and DBR form and a 4 MiB array from t
     CHECK(log.find("PASS") != std::string::npos);
 }
 
-TEST_CASE("pyepics writes with and without completion and monitors and is refused where access denies it") {
+TEST_CASE("pyepics writes with and without completion and monitors and is refused where access denies it",
+          "[.pyepics-caput]") {
     test::TestPVs pvs;
     epics::Access here;
     here.write_hosts = {this_host()};

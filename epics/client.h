@@ -122,7 +122,7 @@ enum class FieldType {
 };
 std::string to_string(FieldType t);
 
-enum class Severity : std::int16_t { None = 0, Minor = 1, Major = 2, Invalid = 3 };
+enum class AlarmSeverity : std::int16_t { None = 0, Minor = 1, Major = 2, Invalid = 3 };
 
 // Event selection of a subscription (caeventmask.h).
 enum class Events : unsigned { Value = 1, Log = 2, Alarm = 4, Property = 8 };
@@ -141,7 +141,7 @@ template <class T>
 struct Timed {
     T value{};
     std::int16_t alarm_status = 0;  // alarm.h: NO_ALARM 0, READ 1, ... HWLIMIT 11, ... UDF 17
-    Severity severity = Severity::None;
+    AlarmSeverity severity = AlarmSeverity::None;
     std::chrono::system_clock::time_point stamp{};  // the server's timestamp (zero when it sends none)
 };
 
@@ -155,19 +155,19 @@ struct Control {
     double control_low = 0, control_high = 0;
     std::vector<std::string> enum_strings;  // enum PVs only
     std::int16_t alarm_status = 0;
-    Severity severity = Severity::None;
+    AlarmSeverity severity = AlarmSeverity::None;
 };
 
 enum class Connection { Connected, Disconnected };
 
 // The pending completion of a put-callback. Its destructor does not wait; the completion (or a
 // disconnect) is still delivered to the optional callback.
-class PutOperation {
+class PutCompletion {
 public:
-    PutOperation() = default;
-    ~PutOperation();
-    PutOperation(PutOperation&&) noexcept;
-    PutOperation& operator=(PutOperation&&) noexcept;
+    PutCompletion() = default;
+    ~PutCompletion();
+    PutCompletion(PutCompletion&&) noexcept;
+    PutCompletion& operator=(PutCompletion&&) noexcept;
 
     bool done() const;
     // Waits up to `timeout` seconds; true when the server completed the put, false on timeout.
@@ -178,7 +178,7 @@ public:
 
 private:
     friend class Channel;
-    explicit PutOperation(std::shared_ptr<detail::PutState> s);
+    explicit PutCompletion(std::shared_ptr<detail::PutState> s);
     std::shared_ptr<detail::PutState> state_;
 };
 
@@ -239,7 +239,7 @@ public:
     void put(const char* value) const { put(std::string(value)); }
     // Write with completion notification.
     template <class T>
-    PutOperation put_callback(const T& value,
+    PutCompletion put_callback(const T& value,
                               std::function<void(bool ok, const std::string& message)> done = {}) const;
     // put_callback, then wait for its completion; a timeout or failure throws CaError.
     template <class T>

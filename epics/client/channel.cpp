@@ -311,7 +311,7 @@ Control Channel::control(double timeout) const {
             Control& c = *result;
             const auto head = detail::load<ca::dbr_head>(b);
             c.alarm_status = head.status;
-            c.severity = static_cast<Severity>(head.severity);
+            c.severity = static_cast<AlarmSeverity>(head.severity);
             auto units = [&](std::size_t at) {
                 const char* s = reinterpret_cast<const char*>(b + at);
                 c.units.assign(s, strnlen(s, ca::MAX_UNITS_SIZE));
@@ -375,7 +375,7 @@ void Channel::put(const T& value) const {
 }
 
 template <class T>
-PutOperation Channel::put_callback(const T& value, std::function<void(bool, const std::string&)> done) const {
+PutCompletion Channel::put_callback(const T& value, std::function<void(bool, const std::string&)> done) const {
     state_->attach();
     if (!connected()) throw CaError(state_->name, "put-callback", ca::ECA_DISCONN, "");
     const Encoded e = encode(value, field_type(state_->id));
@@ -391,21 +391,21 @@ PutOperation Channel::put_callback(const T& value, std::function<void(bool, cons
     auto s = std::make_shared<detail::PutState>();
     s->channel = state_;
     s->pending = std::move(p);
-    return PutOperation(std::move(s));
+    return PutCompletion(std::move(s));
 }
 
-PutOperation::PutOperation(std::shared_ptr<detail::PutState> s) : state_(std::move(s)) {}
-PutOperation::~PutOperation() = default;
-PutOperation::PutOperation(PutOperation&&) noexcept = default;
-PutOperation& PutOperation::operator=(PutOperation&&) noexcept = default;
+PutCompletion::PutCompletion(std::shared_ptr<detail::PutState> s) : state_(std::move(s)) {}
+PutCompletion::~PutCompletion() = default;
+PutCompletion::PutCompletion(PutCompletion&&) noexcept = default;
+PutCompletion& PutCompletion::operator=(PutCompletion&&) noexcept = default;
 
-bool PutOperation::done() const {
+bool PutCompletion::done() const {
     if (!state_) return true;
     std::lock_guard lk(state_->pending->m);
     return state_->pending->done;
 }
 
-bool PutOperation::wait(double timeout) const {
+bool PutCompletion::wait(double timeout) const {
     if (!state_) return true;
     detail::check_not_in_callback(state_->channel->name, "put-callback wait");
     auto& p = *state_->pending;
@@ -414,7 +414,7 @@ bool PutOperation::wait(double timeout) const {
     return true;
 }
 
-void PutOperation::wait_or_throw(double timeout) const {
+void PutCompletion::wait_or_throw(double timeout) const {
     if (!wait(timeout))
         throw CaError(state_->channel->name, "put-callback", ca::ECA_TIMEOUT,
                       "not completed within " + std::to_string(timeout) + " s");
@@ -423,7 +423,7 @@ void PutOperation::wait_or_throw(double timeout) const {
 #define ALIGND_CA_VALUE_TYPE(T)                                                                             \
     template Timed<T> Channel::get_timed<T>(double) const;                                                  \
     template void Channel::put<T>(const T&) const;                                                          \
-    template PutOperation Channel::put_callback<T>(const T&, std::function<void(bool, const std::string&)>) \
+    template PutCompletion Channel::put_callback<T>(const T&, std::function<void(bool, const std::string&)>) \
         const;
 ALIGND_CA_VALUE_TYPE(double)
 ALIGND_CA_VALUE_TYPE(float)

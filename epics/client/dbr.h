@@ -132,7 +132,7 @@ void decode(long type, long count, const void* dbr, Timed<T>& out) {
     if (family != ca::FAMILY_PLAIN) {
         const auto head = load<ca::dbr_head>(base);
         out.alarm_status = head.status;
-        out.severity = static_cast<Severity>(head.severity);
+        out.severity = static_cast<AlarmSeverity>(head.severity);
     }
     if (family == ca::FAMILY_TIME) out.stamp = to_time_point(load<ca::epicsTimeStamp>(base + 4));
     const unsigned char* values = base + ca::dbr_value_offset[type];

@@ -240,7 +240,7 @@ public:
     // Write with completion notification.
     template <class T>
     PutCompletion put_callback(const T& value,
-                              std::function<void(bool ok, const std::string& message)> done = {}) const;
+                               std::function<void(bool ok, const std::string& message)> done = {}) const;
     // put_callback, then wait for its completion; a timeout or failure throws CaError.
     template <class T>
     void put_wait(const T& value, double timeout = -1) const {

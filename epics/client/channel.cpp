@@ -182,6 +182,13 @@ Encoded encode(const T& value, FieldType native) {
     out.type = detail::request_base<E>(native);
     if constexpr (detail::is_vector<T>::value) {
         out.count = value.size();
+        if constexpr (detail::is_number_v<E>) {
+            if (detail::same_layout<E>(out.type)) {  // a frame goes out in one copy
+                out.bytes.resize(value.size() * sizeof(E));
+                if (!value.empty()) std::memcpy(out.bytes.data(), value.data(), out.bytes.size());
+                return out;
+            }
+        }
         out.bytes.reserve(value.size() * ca::dbr_value_size[out.type]);
         for (const auto& v : value) append(out, v, out.type);
     } else {

@@ -122,11 +122,15 @@ Frame CameraModel::acquire(const Beam& beam, const BeamlineDesign& design, doubl
     return f;
 }
 
-FrameStats frame_stats(const Frame& f, double threshold) {
+FrameStats frame_stats(const Frame& f, double threshold, const std::vector<std::size_t>& masked) {
     FrameStats s;
+    std::vector<bool> skip(f.pixels.size(), false);
+    for (auto i : masked)
+        if (i < skip.size()) skip[i] = true;
     double w = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
     for (int row = 0; row < f.height; ++row)
         for (int col = 0; col < f.width; ++col) {
+            if (skip[static_cast<std::size_t>(row) * f.width + col]) continue;
             const double v = f.at(col, row);
             s.total += v;
             s.max_value = std::max(s.max_value, v);

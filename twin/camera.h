@@ -34,10 +34,12 @@ enum class FrameFault {
 
 // NDPluginStats-like scalars of a frame, in pixels and ADU. Centroid and sigma weigh each pixel by
 // max(0, value - threshold); SigmaXY is the correlation coefficient of the two projections.
+// Pixels listed in `masked` (the camera's known hot pixels, as a Process plugin's defect map
+// would remove them) count in neither.
 struct FrameStats {
     double total = 0, max_value = 0, centroid_x = 0, centroid_y = 0, sigma_x = 0, sigma_y = 0, sigma_xy = 0;
 };
-FrameStats frame_stats(const Frame& frame, double threshold);
+FrameStats frame_stats(const Frame& frame, double threshold, const std::vector<std::size_t>& masked = {});
 
 class CameraModel {
 public:

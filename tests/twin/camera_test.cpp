@@ -80,6 +80,18 @@ TEST_CASE("Camera faults give empty, saturated and beamless frames") {
     CHECK(frame_stats(s, 0).total == Approx(320.0 * 240.0 * cam.full_scale()));
 }
 
+TEST_CASE("Frame statistics leave out the masked hot pixels") {
+    const Optics optics;
+    const CameraModel cam(small());
+    std::mt19937_64 rng(15);
+    const Beam beam = optics.trace({}, true);
+    const Frame f = cam.acquire(beam, optics.design(), 0.05, rng);
+    const FrameStats raw = frame_stats(f, cam.background_threshold());
+    const FrameStats masked = frame_stats(f, cam.background_threshold(), cam.hot_pixel_indices());
+    CHECK(raw.sigma_x > 5.0 * masked.sigma_x);  // six hot pixels far from the beam dominate raw moments
+    CHECK(masked.sigma_x == Approx(beam.sigma_x / cam.pixel_size()).epsilon(0.25));
+}
+
 TEST_CASE("A frame's statistics are what the model says: flux, centroid and size") {
     const Optics optics;
     const CameraModel cam(small());

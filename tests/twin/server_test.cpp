@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <thread>
 
@@ -52,10 +53,12 @@ public:
                                                  .with_connect_timeout(5.0)
                                                  .with_io_timeout(10.0));
     }
-    ep::Channel pv(const std::string& name) const {
-        ep::Channel c(*ctx_, "T:" + name);
-        c.wait_connected(5.0);
-        return c;
+    // Channels stay open for the whole test: one circuit, as a real client keeps it.
+    const ep::Channel& pv(const std::string& name) const {
+        auto it = channels_.find(name);
+        if (it == channels_.end()) it = channels_.emplace(name, ep::Channel(*ctx_, "T:" + name)).first;
+        it->second.wait_connected(5.0);
+        return it->second;
     }
     template <class T>
     T get(const std::string& name) const {
@@ -68,6 +71,7 @@ private:
     std::uint16_t port_ = 0;
     std::unique_ptr<alignd::test::Subprocess> proc_;
     std::unique_ptr<ep::Context> ctx_;
+    mutable std::map<std::string, ep::Channel> channels_;
 };
 
 // Polls until pred() holds (at most 10 s); false if it never did.
@@ -129,7 +133,7 @@ TEST_CASE("Every DOF is served as a motor record with the variant's units, limit
 
 TEST_CASE("A put-callback on VAL completes when the move is done, at the target") {
     Twin twin;
-    auto val = twin.pv("kbv_trans");
+    const auto& val = twin.pv("kbv_trans");
     const double t0 = twin.get<double>("twin:SimTime_RBV");
     val.put_wait(0.2, 20.0);
     CHECK(twin.get<std::int16_t>("kbv_trans.DMOV") == 1);
@@ -162,7 +166,7 @@ TEST_CASE("A target beyond the soft limits completes at once with LVIO and nothi
 TEST_CASE("STOP halts a move short of its target and completes the pending put-callback") {
     Twin twin;
     twin.pv("kbv_pitch.VELO").put_wait(0.05, 5.0);  // 0.9 mrad takes 18 s simulated, ~1 s here
-    auto val = twin.pv("kbv_pitch");
+    const auto& val = twin.pv("kbv_pitch");
     auto done = val.put_callback(0.9);
     REQUIRE(eventually([&] { return twin.get<std::int16_t>("kbv_pitch.MOVN") == 1; }));
     REQUIRE(eventually([&] { return twin.get<double>("kbv_pitch.RBV") > 0.05; }));
@@ -278,7 +282,7 @@ TEST_CASE("twin:Fitness_RBV follows the motors to the recorded optimum") {
 
 TEST_CASE("A PV disconnected on demand drops its clients and returns on reconnect") {
     Twin twin;
-    auto rbv = twin.pv("kbv_pitch.RBV");
+    const auto& rbv = twin.pv("kbv_pitch.RBV");
     REQUIRE(rbv.connected());
     twin.pv("twin:Disconnect").put_wait(std::string("kbv_pitch.RBV"), 5.0);
     CHECK(eventually([&] { return !rbv.connected(); }));

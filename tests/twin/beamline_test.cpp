@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/imaging/analyzer.h"
+#include "twin/in_process.h"
 
 using namespace alignd::twin;
 namespace im = alignd::imaging;
@@ -112,4 +113,31 @@ TEST_CASE("The optics follow the elements, not the motor readbacks") {
     for (std::size_t i = 0; i < b.dim(); ++i) CHECK(b.motor(i).rbv() == Approx(v.optimum[i]).margin(1e-4));
     CHECK(b.fitness() != Approx(from_below).margin(1e-4));
     CHECK(b.element_positions()[0] - v.optimum[0] == Approx(0.5 * v.dofs[0].lash));
+}
+
+TEST_CASE("The in-process twin measures through core imaging and reports regret against the record") {
+    alignd::twin::InProcessTwin twin("kb4", 3);
+    const Variant& v = twin.variant();
+    const Measurement best = twin.measure(v.optimum);
+    REQUIRE(best.valid);
+    CHECK(twin.regret(v.optimum) == Approx(0.0).margin(1e-6));
+    CHECK(best.true_fitness == Approx(v.optimum_fitness).margin(1e-6));
+    const std::vector<double> start(v.dim(), 0.0);
+    const Measurement first = twin.measure(start);
+    REQUIRE(first.valid);
+    CHECK(twin.regret(start) > 0.5);
+    // The camera's fitness orders the two points as the truth does.
+    const auto fit = [](const Measurement& m) {
+        return std::log(m.flux) - std::log(m.sigma_x) - std::log(m.sigma_y);
+    };
+    CHECK(fit(best) > fit(first));
+    // Far off, the frame is invalid and says why.
+    const Variant tes8 = make_variant("tes8");
+    alignd::twin::InProcessTwin wide("tes8", 3);
+    std::vector<double> corner(tes8.dim(), 0.0);
+    corner[tes8.index_of("kbv_pitch")] = -0.25;
+    corner[tes8.index_of("kbv_trans")] = -0.25;
+    const Measurement lost = wide.measure(corner);
+    CHECK_FALSE(lost.valid);
+    CHECK_FALSE(lost.reason.empty());
 }

@@ -1,8 +1,18 @@
 #include "config/source.h"
 
-#include <yaml-cpp/yaml.h>
-
 namespace alignd::config {
+namespace {
+
+std::string join(const std::vector<Diagnostic>& diagnostics) {
+    std::string s;
+    for (const auto& d : diagnostics) {
+        if (!s.empty()) s += "\n";
+        s += d.str();
+    }
+    return s;
+}
+
+}  // namespace
 
 std::string Location::str() const {
     std::string s = file.empty() ? "<input>" : file;
@@ -11,20 +21,14 @@ std::string Location::str() const {
     return s;
 }
 
-ConfigError::ConfigError(Location where, const std::string& message)
-    : Error(where.str() + ": " + message), where_(std::move(where)) {}
-
-std::vector<std::string> top_level_keys(const std::string& text, const std::string& file) {
-    YAML::Node root;
-    try {
-        root = YAML::Load(text);
-    } catch (const YAML::Exception& e) {
-        throw ConfigError({file, e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg);
-    }
-    if (!root.IsMap()) throw ConfigError({file, 1, 1}, "the file must be a YAML mapping of sections");
-    std::vector<std::string> keys;
-    for (const auto& kv : root) keys.push_back(kv.first.as<std::string>());
-    return keys;
+std::string Diagnostic::str() const {
+    return where.str() + ": " + message;
 }
+
+ConfigError::ConfigError(std::vector<Diagnostic> diagnostics)
+    : Error(join(diagnostics)), diagnostics_(std::move(diagnostics)) {}
+
+ConfigError::ConfigError(Location where, const std::string& message)
+    : ConfigError(std::vector<Diagnostic>{{std::move(where), message}}) {}
 
 }  // namespace alignd::config

@@ -10,22 +10,28 @@ namespace alignd::config {
 
 struct Location {
     std::string file;
-    int line = 0;    // 1-based; 0 when unknown
-    int column = 0;  // 1-based; 0 when unknown
+    int line = 0;             // 1-based; 0 when unknown
+    int column = 0;           // 1-based; 0 when unknown
     std::string str() const;  // "file:line:column"
 };
 
-class ConfigError : public Error {
-public:
-    ConfigError(Location where, const std::string& message);
-    const Location& where() const { return where_; }
-
-private:
-    Location where_;
+// One finding of validation: where, what is wrong, and what to do about it (one sentence each).
+struct Diagnostic {
+    Location where;
+    std::string message;
+    std::string str() const;  // "file:line:column: message"
 };
 
-// Parses YAML text and returns the keys of its top-level mapping in file order. A syntax error
-// becomes a ConfigError at the offending line and column.
-std::vector<std::string> top_level_keys(const std::string& text, const std::string& file);
+// Every problem found in a configuration, reported at once. what() is one line per diagnostic.
+class ConfigError : public Error {
+public:
+    explicit ConfigError(std::vector<Diagnostic> diagnostics);
+    ConfigError(Location where, const std::string& message);
+    const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
+    const Location& where() const { return diagnostics_.front().where; }
+
+private:
+    std::vector<Diagnostic> diagnostics_;
+};
 
 }  // namespace alignd::config

@@ -3,6 +3,7 @@
 #include "config/beamline.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -16,18 +17,15 @@ namespace fs = std::filesystem;
 using detail::Node;
 
 const std::vector<std::string>& camera_outputs() {
-    static const std::vector<std::string> names{"flux", "cx", "cy", "sigma_x", "sigma_y", "peak"};
-    return names;
-}
-
-const std::vector<std::string>& quality_labels() {
-    static const std::vector<std::string> names{"saturated", "no_beam", "clipped", "low_flux"};
+    static const std::vector<std::string> names{
+        "flux",          "peak",     "centroid_x",  "centroid_y",  "sigma_x",        "sigma_y",
+        "covariance_xy", "sigma_xy", "fit_sigma_x", "fit_sigma_y", "fit_centroid_x", "fit_centroid_y",
+        "background",    "noise",    "snr",         "beam_pixels", "spots"};
     return names;
 }
 
 const std::vector<std::string>& acquisition_names() {
-    static const std::vector<std::string> names{"ei",  "logei",  "pi",  "ucb",  "em",
-                                                "qei", "qlogei", "qpi", "qucb", "qem"};
+    static const std::vector<std::string> names{"ei", "logei", "pi", "ucb", "em"};
     return names;
 }
 
@@ -265,11 +263,6 @@ Dof read_dof(Ctx& ctx, const Node& node, std::size_t index, std::map<std::string
                                   " has no PV; add motor: RECORD (a motor record) or setpoint: PV and "
                                   "readback: PV");
     }
-    if (f.has("motor") && f.has("speed"))
-        ctx.error(f.get("speed")->where,
-                  "'speed' in " + f.what() +
-                      " applies to setpoint:/readback: DOFs only (a motor record has VELO); "
-                      "remove it");
     f.require("search", "add search: [low, high], the range the optimizer may explore, in the DOF's units");
     const auto search = f.interval("search");
     if (search) d.search = *search;
@@ -385,7 +378,7 @@ void read_detectors(Ctx& ctx, const Node* section, Beamline& b) {
         const bool is_scalar = node.find("pv") != nullptr;
         std::vector<std::string> keys{"name", "camera", "driver", "plugin", "pvs", "roi", "dark", "average"};
         if (is_scalar && !is_camera) keys = {"name", "pv", "units", "average"};
-        if (!is_camera && !is_scalar) keys.insert(keys.end(), {"pv", "units"});
+        if (is_camera == is_scalar) keys.insert(keys.end(), {"pv", "units"});
         Fields f(ctx, node, "detector", keys);
         const std::string name = item_name(ctx, f, "detector", i, seen);
         if (is_camera && is_scalar) {
@@ -393,7 +386,8 @@ void read_detectors(Ctx& ctx, const Node* section, Beamline& b) {
                       f.what() +
                           " has both a camera (camera:/pvs:) and pv:; a detector is either "
                           "a camera or a scalar, so split it into two detectors");
-        } else if (is_camera) {
+        }
+        if (is_camera) {
             Camera c;
             c.name = name;
             c.where = node.where;
@@ -558,39 +552,46 @@ void read_objectives(Ctx& ctx, const Node* section, Beamline& b) {
         if (state[o.name] == 0) visit(o.name);
 }
 
-void read_validity(Ctx& ctx, const Node* section, Beamline& b) {
+// The quality labels of imaging::Label, in enum order.
+const std::vector<std::string>& label_names() {
+    static const std::vector<std::string> names{"saturated", "clipped", "multiple_spots", "no_beam",
+                                                "too_few_pixels"};
+    return names;
+}
+
+using LabelEffects = std::array<imaging::LabelEffect, imaging::kLabelCount>;
+
+// A mapping {label: invalid|warn|ignore} into `effects`.
+void read_label_effects(Ctx& ctx, const Node& node, const std::string& what, LabelEffects& effects) {
+    if (!node.is_map()) {
+        ctx.error(node.where,
+                  "'labels' in " + what + " must be a mapping like {clipped: warn}, not " + node.describe());
+        return;
+    }
+    Fields f(ctx, node, "the labels of " + what, label_names());
+    for (std::size_t k = 0; k < label_names().size(); ++k) {
+        if (auto e = f.choice(label_names()[k], {"invalid", "warn", "ignore"}))
+            effects[k] = *e == "invalid" ? imaging::LabelEffect::invalid
+                         : *e == "warn"  ? imaging::LabelEffect::warn
+                                         : imaging::LabelEffect::ignore;
+    }
+}
+
+void read_validity(Ctx& ctx, const Node* section, Beamline& b, LabelEffects& effects) {
     if (!section) return;
     if (!section->is_map()) {
         ctx.error(section->where,
                   "validity: must be a mapping like {min_flux: 1000}, not " + section->describe());
         return;
     }
-    Fields f(ctx, *section, "validity", {"min_flux", "reject"});
+    Fields f(ctx, *section, "validity", {"min_flux", "labels", "model"});
     b.validity.min_flux = f.number("min_flux", "non-negative");
     if (b.validity.min_flux && b.cameras.empty() && ctx.daemon())
         ctx.error(f.get("min_flux")->where,
                   "validity.min_flux needs a camera detector to measure flux; add one or "
                   "remove min_flux:");
-    if (const Node* r = f.get("reject")) {
-        if (!r->is_sequence()) {
-            ctx.error(r->where,
-                      "'reject' in validity must be a list of labels like [saturated, no_beam], not " +
-                          r->describe());
-            return;
-        }
-        for (const auto& label : r->items) {
-            if (label.is_scalar() && std::find(quality_labels().begin(), quality_labels().end(),
-                                               label.text) != quality_labels().end()) {
-                b.validity.reject.push_back(label.text);
-                continue;
-            }
-            const std::string near = label.is_scalar() ? detail::nearest(label.text, quality_labels()) : "";
-            ctx.error(label.where, "unknown image-quality label " + label.describe() +
-                                       " in validity.reject; " +
-                                       (near.empty() ? "the labels are " + join(quality_labels())
-                                                     : "did you mean '" + near + "'?"));
-        }
-    }
+    if (const Node* l = f.get("labels")) read_label_effects(ctx, *l, "validity", effects);
+    b.validity.model = f.boolean("model").value_or(true);
 }
 
 void read_agent(Ctx& ctx, const Node* section, Beamline& b) {
@@ -602,126 +603,124 @@ void read_agent(Ctx& ctx, const Node* section, Beamline& b) {
     }
     AgentSettings& a = b.agent;
     Fields f(ctx, *section, "agent",
-             {"init", "acquisition", "beta", "batch", "refit_every", "stop", "seed", "after"});
-    std::size_t active = 0;
-    for (const auto& d : b.dofs) active += d.active ? 1 : 0;
+             {"init", "acquisition", "beta", "batch", "batch_strategy", "kernel", "route", "cost_aware",
+              "trust_region", "refit_every", "stop", "seed", "after"});
+    std::vector<std::string> active;
+    for (const auto& d : b.dofs)
+        if (d.active) active.push_back(d.name);
     if (const Node* init = f.get("init")) {
         if (!init->is_map()) {
             ctx.error(init->where,
-                      "'init' in agent must be a mapping like {method: sobol, points: 16}, not " +
-                          init->describe());
+                      "'init' in agent must be a mapping like {points: 16}, not " + init->describe());
         } else {
-            Fields g(ctx, *init, "agent.init", {"method", "points", "at"});
-            if (auto m = g.choice("method", {"sobol", "lhs", "random", "points"}))
-                a.init = *m == "sobol"    ? InitMethod::sobol
-                         : *m == "lhs"    ? InitMethod::lhs
-                         : *m == "random" ? InitMethod::random
-                                          : InitMethod::points;
+            Fields g(ctx, *init, "agent.init", {"points", "current_first", "at"});
             a.init_points = int(g.integer("points", 1).value_or(0));
-            if (a.init == InitMethod::points) {
-                if (g.has("points"))
-                    ctx.error(g.get("points")->where,
-                              "agent.init with method: points takes its points from at:, "
-                              "not a count; remove points:");
-                if (const Node* at =
-                        g.require("at", "add at: [{dof: value, ...}, ...], the starting points")) {
-                    if (!at->is_sequence() || at->items.empty())
-                        ctx.error(at->where,
-                                  "'at' in agent.init must be a non-empty list of points {dof: value, ...}");
-                    for (const auto& p : at->is_sequence() ? at->items : std::vector<Node>{}) {
-                        if (!p.is_map()) {
-                            ctx.error(
-                                p.where,
-                                "each point of agent.init.at must be a mapping {dof: value, ...}, not " +
-                                    p.describe());
+            a.current_first = g.boolean("current_first").value_or(true);
+            if (const Node* at = g.get("at")) {
+                if (!at->is_sequence())
+                    ctx.error(at->where,
+                              "'at' in agent.init must be a list of points [{dof: value, ...}, ...], not " +
+                                  at->describe());
+                for (const auto& p : at->is_sequence() ? at->items : std::vector<Node>{}) {
+                    if (!p.is_map()) {
+                        ctx.error(p.where,
+                                  "each point of agent.init.at must be a mapping {dof: value, ...}, not " +
+                                      p.describe());
+                        continue;
+                    }
+                    std::map<std::string, double> point;
+                    for (const auto& [key, value] : p.entries) {
+                        const Dof* d = b.dof(key.text);
+                        if (!d || !d->active) {
+                            const std::string near = detail::nearest(key.text, active);
+                            ctx.error(key.where, "'" + key.text +
+                                                     "' in a point of agent.init.at is not an active dof; " +
+                                                     (near.empty() ? "the active dofs are " + join(active)
+                                                                   : "did you mean '" + near + "'?"));
                             continue;
                         }
-                        std::map<std::string, double> point;
-                        for (const auto& [key, value] : p.entries) {
-                            const Dof* d = b.dof(key.text);
-                            if (!d || !d->active) {
-                                std::vector<std::string> names;
-                                for (const auto& x : b.dofs)
-                                    if (x.active) names.push_back(x.name);
-                                const std::string near = detail::nearest(key.text, names);
-                                ctx.error(key.where, "'" + key.text +
-                                                         "' in a point of agent.init.at is not an active "
-                                                         "dof; " +
-                                                         (near.empty() ? "the active dofs are " + join(names)
-                                                                       : "did you mean '" + near + "'?"));
-                                continue;
-                            }
-                            auto v = g.to_number(value, "the value of " + key.text + " in agent.init.at");
-                            if (v && !d->search.contains(*v))
-                                ctx.error(value.where,
-                                          "the point " + value.text + " for " + d->name +
-                                              " in agent.init.at lies outside its search range; move it "
-                                              "inside search: or widen search:");
-                            if (v) point[key.text] = *v;
-                        }
-                        for (const auto& d : b.dofs)
-                            if (d.active && !point.count(d.name) && !p.find(d.name))
-                                ctx.error(p.where, "a point of agent.init.at gives no value for dof '" +
-                                                       d.name + "'; give every active dof a value");
-                        a.init_at.push_back(std::move(point));
+                        auto v = g.to_number(value, "the value of " + key.text + " in agent.init.at");
+                        if (v && !d->search.contains(*v))
+                            ctx.error(value.where,
+                                      "the value " + value.text + " of " + d->name +
+                                          " in agent.init.at lies outside its search range; move the "
+                                          "point inside search: or widen search:");
+                        if (v) point[key.text] = *v;
                     }
+                    for (const auto& name : active)
+                        if (!p.find(name))
+                            ctx.error(p.where, "a point of agent.init.at gives no value for dof '" + name +
+                                                   "'; give every active dof a value");
+                    a.init_at.push_back(std::move(point));
                 }
-            } else if (g.has("at")) {
-                ctx.error(g.get("at")->where, "agent.init.at needs method: points; set it or remove at:");
             }
         }
     }
-    if (a.init_points == 0)
-        a.init_points =
-            int(a.init == InitMethod::points ? a.init_at.size() : 2 * std::max<std::size_t>(1, active));
+    const int initial = a.init_points > 0 ? a.init_points : int(2 * std::max<std::size_t>(1, active.size()));
+    if (a.init_points > 0 && std::size_t(a.init_points) < a.init_at.size() + (a.current_first ? 1 : 0))
+        ctx.error(f.get("init")->where,
+                  "agent.init.points is " + std::to_string(a.init_points) +
+                      ", fewer than the points given by at: (and current_first); raise points");
     if (auto acq = f.choice("acquisition", acquisition_names())) a.acquisition = *acq;
     a.beta = f.number("beta", "positive").value_or(a.beta);
-    if (f.has("beta") && a.acquisition != "ucb" && a.acquisition != "qucb")
+    if (f.has("beta") && a.acquisition != "ucb")
         ctx.error(f.get("beta")->where,
-                  "'beta' in agent applies to acquisition ucb or qucb only; remove it or "
-                  "change the acquisition");
+                  "'beta' in agent applies to acquisition: ucb only; remove it or set "
+                  "acquisition: ucb");
     a.batch = int(f.integer("batch", 1).value_or(1));
-    if (a.batch > 1 && a.acquisition.front() != 'q')
-        ctx.error(f.get("batch")->where, "agent.batch is " + std::to_string(a.batch) + ", but acquisition '" +
-                                             a.acquisition + "' proposes one point at a time; use q" +
-                                             a.acquisition + " or batch: 1");
+    if (auto s = f.choice("batch_strategy", {"joint", "sequential_greedy"})) a.batch_strategy = *s;
+    if (auto k = f.choice("kernel", {"latent", "ard", "isotropic"})) a.kernel = *k;
+    a.route = f.boolean("route").value_or(a.route);
+    a.cost_aware = f.boolean("cost_aware").value_or(a.cost_aware);
+    if (a.cost_aware && (a.batch > 1 || (a.acquisition != "ei" && a.acquisition != "logei")))
+        ctx.error(f.get("cost_aware")->where,
+                  "agent.cost_aware works with acquisition ei or logei and batch: 1 "
+                  "only; change those or remove cost_aware:");
+    a.trust_region = f.boolean("trust_region").value_or(a.trust_region);
     a.refit_every = int(f.integer("refit_every", 1).value_or(1));
     if (const Node* stop = f.get("stop")) {
         if (!stop->is_map()) {
             ctx.error(stop->where, "'stop' in agent must be a mapping like {max_evaluations: 100}, not " +
                                        stop->describe());
         } else {
-            Fields s(ctx, *stop, "agent.stop",
-                     {"max_evaluations", "plateau", "low_acquisition", "wall_clock"});
-            a.stop.max_evaluations = int(s.integer("max_evaluations", 1).value_or(a.stop.max_evaluations));
+            Fields s(ctx, *stop, "agent.stop", {"max_evaluations", "plateau", "exhausted", "wall_clock"});
+            a.max_evaluations = int(s.integer("max_evaluations", 1).value_or(a.max_evaluations));
             if (const Node* p = s.get("plateau")) {
                 Fields pf(ctx, *p, "agent.stop.plateau", {"batches", "tolerance"});
-                if (!p->is_map())
+                if (!p->is_map()) {
                     ctx.error(p->where,
-                              "'plateau' in agent.stop must be a mapping {batches: 5, tolerance: 0.01}");
-                else
-                    a.stop.plateau = Plateau{int(pf.integer("batches", 1).value_or(5)),
-                                             pf.number("tolerance", "non-negative").value_or(0.01)};
-            }
-            if (const Node* l = s.get("low_acquisition")) {
-                Fields lf(ctx, *l, "agent.stop.low_acquisition", {"threshold", "batches"});
-                if (!l->is_map()) {
-                    ctx.error(
-                        l->where,
-                        "'low_acquisition' in agent.stop must be a mapping {threshold: -10, batches: 3}");
+                              "'plateau' in agent.stop must be a mapping {batches: 5, tolerance: 0.01}, "
+                              "not " +
+                                  p->describe());
                 } else {
-                    lf.require("threshold", "add threshold: VALUE, the acquisition value counted as low");
-                    a.stop.low_acquisition = LowAcquisition{lf.number("threshold").value_or(0),
-                                                            int(lf.integer("batches", 1).value_or(3))};
+                    pf.require("batches", "add batches: N, how many batches without improvement end the run");
+                    a.plateau_batches = int(pf.integer("batches", 1).value_or(0));
+                    a.plateau_tolerance =
+                        pf.number("tolerance", "non-negative").value_or(a.plateau_tolerance);
                 }
             }
-            a.stop.wall_clock = s.number("wall_clock", "positive");
+            if (const Node* e = s.get("exhausted")) {
+                Fields ef(ctx, *e, "agent.stop.exhausted", {"batches", "fraction"});
+                if (!e->is_map()) {
+                    ctx.error(e->where,
+                              "'exhausted' in agent.stop must be a mapping {batches: 3, fraction: 0.1}, "
+                              "not " +
+                                  e->describe());
+                } else {
+                    ef.require("batches",
+                               "add batches: N, how many asks with negligible expected improvement end "
+                               "the run");
+                    a.exhausted_batches = int(ef.integer("batches", 1).value_or(0));
+                    a.exhausted_fraction = ef.number("fraction", "positive").value_or(a.exhausted_fraction);
+                }
+            }
+            a.wall_clock = s.number("wall_clock", "positive").value_or(0);
         }
     }
-    if (a.init_points > a.stop.max_evaluations)
+    if (initial > a.max_evaluations)
         ctx.error(f.get("stop") ? f.get("stop")->where : section->where,
-                  "agent.stop.max_evaluations (" + std::to_string(a.stop.max_evaluations) +
-                      ") is smaller than the " + std::to_string(a.init_points) +
+                  "agent.stop.max_evaluations (" + std::to_string(a.max_evaluations) +
+                      ") is smaller than the " + std::to_string(initial) +
                       " initial points; raise max_evaluations or lower agent.init.points");
     if (auto seed = f.integer("seed", 0)) a.seed = std::uint64_t(*seed);
     if (auto after = f.choice("after", {"best", "start", "stay"}))
@@ -801,15 +800,20 @@ Beamline read(Ctx& ctx, const Node& root, const std::string& file) {
                     [](const Objective& o) { return o.target.kind == Target::Kind::none; }))
         ctx.error(f.get("objectives")->where,
                   "every objective is a constraint only; give at least one a target:");
-    read_validity(ctx, f.get("validity"), b);
+    LabelEffects effects = imaging::AnalysisOptions{}.effect;
+    read_validity(ctx, f.get("validity"), b, effects);
+    for (auto& c : b.cameras) {
+        c.analysis.effect = effects;
+        if (c.roi) c.analysis.roi = {c.roi->x, c.roi->y, c.roi->width, c.roi->height};
+    }
     read_agent(ctx, f.get("agent"), b);
     return b;
 }
 
-Beamline finish(const Node& root, const std::string& file, const LoadOptions& options,
+Beamline finish(const std::optional<Node>& root, const std::string& file, const LoadOptions& options,
                 std::vector<Diagnostic>& diagnostics) {
     Ctx ctx{diagnostics, options.mode, fs::path(file).parent_path()};
-    Beamline b = read(ctx, root, file);
+    Beamline b = root ? read(ctx, *root, file) : Beamline{};
     if (!diagnostics.empty()) {
         std::stable_sort(diagnostics.begin(), diagnostics.end(),
                          [](const Diagnostic& x, const Diagnostic& y) {
@@ -859,13 +863,13 @@ LoadOptions LoadOptions::from_env() {
 
 Beamline load_file(const std::string& path, const LoadOptions& options) {
     std::vector<Diagnostic> diagnostics;
-    const Node root = detail::load_tree_file(path, macro_source(options), diagnostics);
+    const auto root = detail::load_tree_file(path, macro_source(options), diagnostics);
     return finish(root, path, options, diagnostics);
 }
 
 Beamline load_text(const std::string& text, const std::string& file, const LoadOptions& options) {
     std::vector<Diagnostic> diagnostics;
-    const Node root = detail::load_tree_text(text, file, macro_source(options), diagnostics);
+    const auto root = detail::load_tree_text(text, file, macro_source(options), diagnostics);
     return finish(root, file, options, diagnostics);
 }
 
@@ -885,18 +889,16 @@ void parse_macro_argument(const std::string& arg, std::map<std::string, std::str
     }
 }
 
-std::map<std::string, double> objective_values(const Beamline& b,
-                                               const std::map<std::string, double>& outputs) {
-    std::map<std::string, double> values;
-    // Objectives may refer to objectives (acyclic, checked at load): evaluate on demand.
-    std::function<double(const Objective&, int)> value = [&](const Objective& o, int depth) -> double {
+Assessment assess(const Beamline& b, const std::map<std::string, double>& outputs) {
+    Assessment result;
+    auto& values = result.values;
+    // Objectives may refer to objectives (acyclic, checked at load): evaluated on demand.
+    std::function<double(const Objective&)> value = [&](const Objective& o) -> double {
         if (auto it = values.find(o.name); it != values.end()) return it->second;
         if (auto it = outputs.find(o.name); it != outputs.end()) return values[o.name] = it->second;
-        if (depth > int(b.objectives.size()))
-            throw InvalidInput("objective '" + o.name + "' depends on itself");
         const double v = o.from.evaluate([&](const std::string& ref) {
             if (ref != o.name)
-                if (const Objective* other = b.objective(ref)) return value(*other, depth + 1);
+                if (const Objective* other = b.objective(ref)) return value(*other);
             auto it = outputs.find(ref);
             if (it == outputs.end())
                 throw InvalidInput("objective '" + o.name + "' needs the output '" + ref +
@@ -905,8 +907,27 @@ std::map<std::string, double> objective_values(const Beamline& b,
         });
         return values[o.name] = v;
     };
-    for (const auto& o : b.objectives) value(o, 0);
-    return values;
+    for (const auto& o : b.objectives) value(o);
+    auto invalid = [&](const std::string& why) {
+        result.valid = false;
+        result.reason += (result.reason.empty() ? "" : "; ") + why;
+    };
+    if (b.validity.min_flux) {
+        for (const auto& c : b.cameras) {
+            auto it = outputs.find(c.name + ".flux");
+            if (it != outputs.end() && !(it->second >= *b.validity.min_flux))
+                invalid(c.name + ".flux " + std::to_string(it->second) + " is below validity.min_flux " +
+                        std::to_string(*b.validity.min_flux));
+        }
+    }
+    for (const auto& o : b.objectives) {
+        if (!o.constraint) continue;
+        const double v = values.at(o.name);
+        if (!o.constraint->contains(v))
+            invalid(o.name + " " + std::to_string(v) + " is outside its constraint [" +
+                    std::to_string(o.constraint->lo) + ", " + std::to_string(o.constraint->hi) + "]");
+    }
+    return result;
 }
 
 }  // namespace alignd::config

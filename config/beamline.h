@@ -12,6 +12,7 @@
 
 #include "config/expression.h"
 #include "config/source.h"
+#include "core/imaging/options.h"
 
 namespace alignd::config {
 
@@ -41,7 +42,7 @@ struct Dof {
     std::optional<double> max_step;   // largest single move, in units; none: unlimited
     std::optional<double> tolerance;  // arrival tolerance; none: the motor record's RDBD
     double settle = 0;                // seconds to wait after arrival
-    std::optional<double> speed;      // units/s for a setpoint/readback DOF (motor: VELO)
+    std::optional<double> speed;      // units/s for move-time routing; none: the motor's VELO (or 1)
     Location where;
 
     bool has_motor_record() const { return !motor.empty(); }
@@ -72,6 +73,9 @@ struct Camera {
     std::optional<Roi> roi;
     std::string dark;  // a dark frame image file (absolute path), or empty
     int average = 1;   // frames averaged per measurement
+    // The image analysis (docs/imaging.md): its `analysis:` keys, the ROI above and the label
+    // effects of `validity.labels` folded in.
+    imaging::AnalysisOptions analysis;
     Location where;
 };
 
@@ -90,24 +94,26 @@ struct Target {
     Interval interval;  // for Kind::interval: the band the output should sit in
 };
 
+// Target::Kind::interval is an outcome constraint modelled by its own GP (the acquisition is
+// weighted by the probability of lying inside); `constraint` is a hard rule: a measurement whose
+// value falls outside is invalid and teaches the validity classifier. Both in raw units.
 struct Objective {
     std::string name;
     Expression from;  // what it is computed from (a camera output, a scalar detector, arithmetic)
     Transform transform = Transform::none;
     Target target;
     double weight = 1;
-    std::optional<Interval> constraint;  // outside these bounds, the point counts as invalid
+    std::optional<Interval> constraint;
     Location where;
 };
 
-// The beam statistics a camera detector provides: the names after "camera." in `from:`.
+// The beam statistics a camera detector provides: the names after "camera." in `from:`
+// (imaging::BeamStats fields).
 const std::vector<std::string>& camera_outputs();
-// The image-quality labels `validity.reject` may name.
-const std::vector<std::string>& quality_labels();
 
 struct Validity {
-    std::optional<double> min_flux;   // below this flux (counts), a measurement is invalid
-    std::vector<std::string> reject;  // image-quality labels that make a measurement invalid
+    std::optional<double> min_flux;  // below this flux (counts, any camera), a measurement is invalid
+    bool model = true;               // learn validity with the classifier and weight acquisition by it
 };
 
 struct Control {
@@ -115,36 +121,30 @@ struct Control {
     std::string trigger;                   // an external trigger PV, used instead of ${prefix}Start
 };
 
-enum class InitMethod { sobol, lhs, random, points };
 enum class AfterConvergence { best, start, stay };
 
-struct Plateau {
-    int batches = 5;  // the best fitness has not improved by `tolerance` for this many batches
-    double tolerance = 0.01;
-};
-
-struct LowAcquisition {
-    double threshold = 0;  // acquisition values (log scale for log acquisitions) below this ...
-    int batches = 3;       // ... for this many consecutive batches
-};
-
-struct Stop {
-    int max_evaluations = 100;
-    std::optional<Plateau> plateau;
-    std::optional<LowAcquisition> low_acquisition;
-    std::optional<double> wall_clock;  // seconds
-};
-
+// The optimizer's settings as the file gives them; to_agent_options() (config/problem.h) turns
+// them into core's AgentOptions. Defaults are AgentOptions' own.
 struct AgentSettings {
-    InitMethod init = InitMethod::sobol;
     int init_points = 0;                                 // 0: twice the number of active DOFs
-    std::vector<std::map<std::string, double>> init_at;  // for InitMethod::points
-    std::string acquisition = "qlogei";
-    double beta = 2.0;  // UCB exploration weight
-    int batch = 1;
-    int refit_every = 1;  // refit hyperparameters every this many batches (models update every batch)
-    Stop stop;
-    std::uint64_t seed = 0;
+    bool current_first = true;                           // the starting position is the first point
+    std::vector<std::map<std::string, double>> init_at;  // the operator's points, by active DOF
+    std::string acquisition = "logei";                   // ei, logei, pi, ucb, em
+    double beta = 4.0;                                   // UCB exploration weight
+    int batch = 1;                                       // points per ask
+    std::string batch_strategy = "joint";                // joint, sequential_greedy
+    std::string kernel = "latent";                       // latent, ard, isotropic
+    bool route = true;                                   // order each batch by least move time
+    bool cost_aware = false;                             // EI per second of travel
+    bool trust_region = false;
+    int refit_every = 1;  // hyperparameters refit at every k-th tell; the others only condition
+    int max_evaluations = 100;
+    double wall_clock = 0;    // seconds; 0: no limit
+    int plateau_batches = 0;  // 0: no plateau rule
+    double plateau_tolerance = 1e-3;
+    int exhausted_batches = 0;  // 0: no exhausted-acquisition rule
+    double exhausted_fraction = 0.1;
+    std::uint64_t seed = 1;
     AfterConvergence after = AfterConvergence::best;
 };
 
@@ -186,11 +186,18 @@ Beamline load_text(const std::string& text, const std::string& file, const LoadO
 // Parses "-m NAME=VALUE[,NAME2=VALUE2]" arguments; throws InvalidInput on a malformed one.
 void parse_macro_argument(const std::string& arg, std::map<std::string, std::string>& macros);
 
+// One measurement judged by the file's rules: every objective's raw value and the validity.
+struct Assessment {
+    std::map<std::string, double> values;  // objective name -> raw (untransformed) value
+    bool valid = true;
+    std::string reason;  // why invalid, one clause per broken rule
+};
+
 // The value of every objective for one measurement: `outputs` maps reference names
 // ("cam.flux", "i0") to values; objectives referring to other objectives see their raw values.
 // An objective whose own name is in `outputs` takes that value directly (ask-tell drivers do this).
+// Then validity.min_flux (against every "<camera>.flux" given) and each objective's constraint.
 // Throws InvalidInput naming the first output that is missing.
-std::map<std::string, double> objective_values(const Beamline& b,
-                                               const std::map<std::string, double>& outputs);
+Assessment assess(const Beamline& b, const std::map<std::string, double>& outputs);
 
 }  // namespace alignd::config

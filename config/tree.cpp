@@ -102,6 +102,7 @@ struct Loader {
     const MacroSource& macros;
     std::vector<Diagnostic>& diagnostics;
     std::vector<std::string> chain;  // canonical paths of the files being read, for cycles
+    bool unreadable = false;         // a file could not be read or parsed at all
 
     std::optional<std::string> outer_macro(const std::string& name) const {
         if (auto it = macros.command_line.find(name); it != macros.command_line.end()) return it->second;
@@ -111,7 +112,10 @@ struct Loader {
 
     Node document(const std::string& text, const std::string& file, const fs::path& dir) {
         auto parsed = parse_text(text, file, diagnostics);
-        if (!parsed) return Node{Node::Kind::map, {}, false, {file, 1, 1}, {}, {}};
+        if (!parsed) {
+            unreadable = true;
+            return Node{Node::Kind::map, {}, false, {file, 1, 1}, {}, {}};
+        }
         Node self = std::move(*parsed);
         auto inc = std::find_if(self.entries.begin(), self.entries.end(),
                                 [](const auto& e) { return e.first.text == "include"; });
@@ -154,10 +158,16 @@ struct Loader {
             for (const auto& c : chain) cycle += fs::path(c).filename().string() + " -> ";
             diagnostics.push_back({from, "include cycle: " + cycle + fs::path(key).filename().string() +
                                              "; remove one of these include: lines"});
+            unreadable = true;
             return Node{Node::Kind::map, {}, false, from, {}, {}};
         }
         std::ifstream in(path);
         if (!in) {
+            unreadable = true;
+            if (chain.empty()) {
+                diagnostics.push_back({from, "cannot read the configuration file " + path.string()});
+                return Node{Node::Kind::map, {}, false, from, {}, {}};
+            }
             diagnostics.push_back(
                 {from, "cannot read '" + shown + "' (looked for " + path.string() +
                            "); fix the path (an include: is relative to the including file)"});
@@ -278,16 +288,20 @@ std::string expand_macros(const std::string& text, Location where, bool quoted,
     return out;
 }
 
-Node load_tree_file(const std::string& path, const MacroSource& macros,
-                    std::vector<Diagnostic>& diagnostics) {
+std::optional<Node> load_tree_file(const std::string& path, const MacroSource& macros,
+                                   std::vector<Diagnostic>& diagnostics) {
     Loader loader{macros, diagnostics, {}};
-    return finish(loader.file_at(path, path, {path, 0, 0}), macros, diagnostics);
+    Node tree = loader.file_at(path, path, {path, 0, 0});
+    if (loader.unreadable) return std::nullopt;
+    return finish(std::move(tree), macros, diagnostics);
 }
 
-Node load_tree_text(const std::string& text, const std::string& file, const MacroSource& macros,
-                    std::vector<Diagnostic>& diagnostics) {
+std::optional<Node> load_tree_text(const std::string& text, const std::string& file,
+                                   const MacroSource& macros, std::vector<Diagnostic>& diagnostics) {
     Loader loader{macros, diagnostics, {}};
-    return finish(loader.document(text, file, fs::current_path()), macros, diagnostics);
+    Node tree = loader.document(text, file, fs::current_path());
+    if (loader.unreadable) return std::nullopt;
+    return finish(std::move(tree), macros, diagnostics);
 }
 
 }  // namespace alignd::config::detail

@@ -41,11 +41,13 @@ struct MacroSource {
 };
 
 // Reads `path` (or `text`, named `file` in messages), resolves `include:` recursively, merges
-// the included documents and expands macros in every scalar. Problems go to `diagnostics`; the
-// returned tree holds whatever could be read.
-Node load_tree_file(const std::string& path, const MacroSource& macros, std::vector<Diagnostic>& diagnostics);
-Node load_tree_text(const std::string& text, const std::string& file, const MacroSource& macros,
-                    std::vector<Diagnostic>& diagnostics);
+// the included documents and expands macros in every scalar. Problems go to `diagnostics`; empty
+// when a file could not be read or parsed at all (a syntax error, a missing or cyclic include),
+// since checking the schema of a partial document would only add noise.
+std::optional<Node> load_tree_file(const std::string& path, const MacroSource& macros,
+                                   std::vector<Diagnostic>& diagnostics);
+std::optional<Node> load_tree_text(const std::string& text, const std::string& file,
+                                   const MacroSource& macros, std::vector<Diagnostic>& diagnostics);
 
 // Expands ${NAME}, ${NAME=default} and $(NAME) in `text`; `lookup` answers a macro's value.
 // Unknown macros are reported at `where` (the column moved to the macro) and left unexpanded.

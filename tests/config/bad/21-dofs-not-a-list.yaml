@@ -1,0 +1,14 @@
+beamline: t
+prefix: "T:"
+dofs:
+  m1: {motor: "T:m1", search: [-1, 1], limits: [-2, 2]}
+detectors:
+  - name: cam
+    camera: "T:"
+objectives:
+  - name: flux
+    from: cam.flux
+    target: max
+agent: {}
+
+# expect: 4:3: dofs: must be a list (each item starting with '- '), not a mapping

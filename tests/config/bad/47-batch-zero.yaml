@@ -1,0 +1,17 @@
+beamline: t
+prefix: "T:"
+dofs:
+  - name: m1
+    motor: "T:m1"
+    search: [-1, 1]
+    limits: [-2, 2]
+detectors:
+  - name: cam
+    camera: "T:"
+objectives:
+  - name: flux
+    from: cam.flux
+    target: max
+agent: {batch: 0}
+
+# expect: 15:16: 'batch' in agent must be at least 1, not 0

@@ -1,0 +1,17 @@
+beamline: t
+prefix: "T:"
+dofs:
+  - name: m1
+    motor: "${P_m1"
+    search: [-1, 1]
+    limits: [-2, 2]
+detectors:
+  - name: cam
+    camera: "T:"
+objectives:
+  - name: flux
+    from: cam.flux
+    target: max
+agent: {}
+
+# expect: 5:13: macro reference '${P_m1' has no closing '}'; write ${NAME}

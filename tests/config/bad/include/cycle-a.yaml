@@ -1,0 +1,2 @@
+# part of the include-cycle case
+include: cycle-b.yaml

@@ -11,6 +11,7 @@
 
 #include "config/suggest.h"
 #include "config/tree.h"
+#include "core/imaging/options.h"
 
 namespace alignd::config {
 namespace fs = std::filesystem;
@@ -369,6 +370,50 @@ void read_camera(Ctx& ctx, Fields& f, Camera& c) {
     c.average = int(f.integer("average", 1).value_or(1));
 }
 
+// The camera's `analysis:` section, applied over `c.analysis` (which already holds the label
+// effects of validity.labels, so that a camera's on_<label> wins). Keys are imaging's own.
+void read_analysis(Ctx& ctx, const Node& node, Camera& c) {
+    const std::string what = "the analysis of detector '" + c.name + "'";
+    if (!node.is_map()) {
+        ctx.error(node.where, what + " must be a mapping of image-analysis options (docs/imaging.md), not " +
+                                  node.describe());
+        return;
+    }
+    std::vector<std::string> keys;
+    for (const auto k : imaging::option_keys()) keys.emplace_back(k);
+    for (const auto& [key, value] : node.entries) {
+        if (key.text == "roi") {
+            ctx.error(key.where, "give the ROI of detector '" + c.name +
+                                     "' as roi: [x, y, width, height] next to "
+                                     "camera:, not inside analysis:");
+            continue;
+        }
+        if (std::find(keys.begin(), keys.end(), key.text) == keys.end()) {
+            const std::string near = detail::nearest(key.text, keys);
+            ctx.error(key.where,
+                      "unknown key '" + key.text + "' in " + what + "; " +
+                          (near.empty() ? "the image-analysis options are listed in docs/imaging.md"
+                                        : "did you mean '" + near + "'?"));
+            continue;
+        }
+        if (!value.is_scalar()) {
+            ctx.error(value.where,
+                      "'" + key.text + "' in " + what + " must be a plain value, not " + value.describe());
+            continue;
+        }
+        try {
+            imaging::set_option(c.analysis, key.text, value.text);
+        } catch (const InvalidInput& e) {
+            ctx.error(value.where, std::string(e.what()) + "; fix '" + key.text + "' in " + what);
+        }
+    }
+    try {
+        imaging::validate(c.analysis);
+    } catch (const InvalidInput& e) {
+        ctx.error(node.where, std::string(e.what()) + "; fix " + what);
+    }
+}
+
 void read_detectors(Ctx& ctx, const Node* section, Beamline& b) {
     std::map<std::string, Location> seen;
     const auto items = mappings(ctx, section, "detectors", "name: cam, camera: \"PREFIX\"");
@@ -376,7 +421,8 @@ void read_detectors(Ctx& ctx, const Node* section, Beamline& b) {
         const Node& node = *items[i];
         const bool is_camera = node.find("camera") || node.find("pvs");
         const bool is_scalar = node.find("pv") != nullptr;
-        std::vector<std::string> keys{"name", "camera", "driver", "plugin", "pvs", "roi", "dark", "average"};
+        std::vector<std::string> keys{"name", "camera", "driver",  "plugin",  "pvs",
+                                      "roi",  "dark",   "average", "analysis"};
         if (is_scalar && !is_camera) keys = {"name", "pv", "units", "average"};
         if (is_camera == is_scalar) keys.insert(keys.end(), {"pv", "units"});
         Fields f(ctx, node, "detector", keys);
@@ -802,9 +848,13 @@ Beamline read(Ctx& ctx, const Node& root, const std::string& file) {
                   "every objective is a constraint only; give at least one a target:");
     LabelEffects effects = imaging::AnalysisOptions{}.effect;
     read_validity(ctx, f.get("validity"), b, effects);
+    const Node* detectors = f.get("detectors");
     for (auto& c : b.cameras) {
         c.analysis.effect = effects;
         if (c.roi) c.analysis.roi = {c.roi->x, c.roi->y, c.roi->width, c.roi->height};
+        for (const auto& item : detectors->items)
+            if (const Node* name = item.find("name"); name && name->text == c.name && item.find("analysis"))
+                read_analysis(ctx, *item.find("analysis"), c);
     }
     read_agent(ctx, f.get("agent"), b);
     return b;

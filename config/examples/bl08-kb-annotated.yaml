@@ -64,6 +64,14 @@ detectors:
     plugin: "image1:"
     roi: [256, 192, 512, 384]          # x, y, width, height in pixels
     average: 2                         # frames averaged per measurement
+    analysis:                          # image analysis, keys of docs/imaging.md
+      background: border
+      border_width: 12
+      threshold: noise
+      threshold_k: 5
+      gaussian_fit: true
+      clip_margin: 2
+      on_multiple_spots: warn          # this camera's own label effect
 
 objectives:
   - {name: flux,    from: cam.flux / i0, transform: log, target: max}   # normalized by the ion chamber

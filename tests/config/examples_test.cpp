@@ -60,3 +60,34 @@ TEST_CASE("A -m macro on the command line renames every PV of an example") {
     CHECK(b.dofs[3].setpoint_pv() == "BL7:kbh_trans.VAL");
     CHECK(b.cameras[0].pvs.acquire == "BL7:cam1:Acquire");
 }
+
+TEST_CASE("The annotated example maps every section: PVs by hand, include, analysis options, labels") {
+    const Beamline b =
+        load_file(alignd::test::source("config/examples/bl08-kb-annotated.yaml"), no_environment());
+    CHECK(b.prefix == "XF:08BM{Align:KB}");
+    CHECK(b.control.write_hosts == std::vector<std::string>{"xf08bm-ws1", "xf08bm-ws2", "localhost"});
+    CHECK(b.control.trigger == "XF:08BM-CT{Seq}Align-Cmd");
+    const Dof* bender = b.dof("hkb_bender");
+    REQUIRE(bender);
+    CHECK(bender->setpoint_pv() == "XF:08BM-OP{KBh:Bnd}V-SP");
+    CHECK(bender->readback_pv() == "XF:08BM-OP{KBh:Bnd}V-I");
+    CHECK_FALSE(bender->active);
+    CHECK(b.dof("hkb_pitch")->approach == Approach::negative);
+    CHECK(*b.dof("vkb_pitch")->max_step == 0.1);
+    REQUIRE(b.scalar("i0"));
+    CHECK(b.scalar("i0")->average == 5);
+    const Camera* cam = b.camera("cam");
+    REQUIRE(cam);
+    CHECK(cam->analysis.border_width == 12);
+    CHECK(cam->analysis.roi.width == 512);
+    using alignd::imaging::Label;
+    using alignd::imaging::LabelEffect;
+    CHECK(cam->analysis.on(Label::multiple_spots) == LabelEffect::warn);  // the camera's own
+    CHECK(cam->analysis.on(Label::too_few_pixels) == LabelEffect::warn);  // from validity.labels
+    CHECK(cam->analysis.on(Label::no_beam) == LabelEffect::invalid);      // imaging's default
+    CHECK(b.objective("centre_x")->target.kind == Target::Kind::interval);
+    CHECK(b.objective("round")->constraint->hi == 4);
+    CHECK(b.agent.init_at.size() == 1);
+    CHECK(b.agent.wall_clock == 1800);
+    CHECK(b.data_dir == "/var/lib/alignd/08bm");
+}

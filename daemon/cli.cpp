@@ -3,6 +3,7 @@
 #include <exception>
 #include <iostream>
 
+#include "daemon/commands.h"
 #include "epics/client.h"
 
 #ifndef ALIGND_VERSION
@@ -17,15 +18,11 @@ int cmd_version(const std::vector<std::string>&) {
     return 0;
 }
 
-int cmd_demo(const std::vector<std::string>&) {
-    std::cout << "alignd demo: the daemon, twin and agent are not built yet.\n"
-                 "What exists now: the build, the test suite (scripts/test.sh), alignd-bench memory.\n";
-    return 0;
-}
-
 void usage(std::ostream& os) {
     os << "usage: alignd <command> [options]\n\ncommands:\n";
-    for (const auto& c : subcommands()) os << "  " << c.name << std::string(14 - std::min<std::size_t>(13, c.name.size()), ' ') << c.summary << "\n";
+    for (const auto& c : subcommands())
+        os << "  " << c.name << std::string(14 - std::min<std::size_t>(13, c.name.size()), ' ') << c.summary
+           << "\n";
 }
 
 }  // namespace
@@ -34,6 +31,8 @@ const std::vector<Subcommand>& subcommands() {
     static const std::vector<Subcommand> table{
         {"version", "print the version", cmd_version},
         {"demo", "run a full alignment on the embedded digital twin", cmd_demo},
+        {"runs", "list the runs in the journal", cmd_runs},
+        {"export", "write a run's samples as CSV and JSON", cmd_export},
     };
     return table;
 }

@@ -18,7 +18,10 @@ CREATE TABLE IF NOT EXISTS runs (
   status TEXT NOT NULL, message TEXT NOT NULL DEFAULT '');
 CREATE TABLE IF NOT EXISTS run_dofs (
   run_id INTEGER NOT NULL REFERENCES runs(id), idx INTEGER NOT NULL,
-  name TEXT NOT NULL, units TEXT NOT NULL, snapshot REAL NOT NULL, PRIMARY KEY (run_id, idx));
+  name TEXT NOT NULL, units TEXT NOT NULL, snapshot REAL NOT NULL, lower REAL NOT NULL, upper REAL NOT NULL,
+  PRIMARY KEY (run_id, idx));
+CREATE TABLE IF NOT EXISTS run_objectives (
+  run_id INTEGER NOT NULL REFERENCES runs(id), idx INTEGER NOT NULL, name TEXT NOT NULL, PRIMARY KEY (run_id, idx));
 CREATE TABLE IF NOT EXISTS samples (
   id INTEGER PRIMARY KEY AUTOINCREMENT,
   run_id INTEGER NOT NULL REFERENCES runs(id), seq INTEGER NOT NULL, batch INTEGER NOT NULL,
@@ -166,6 +169,8 @@ void Journal::exec(const char* sql) const {
 std::int64_t Journal::begin_run(RunInfo run) {
     if (run.units.size() < run.dofs.size()) run.units.resize(run.dofs.size());
     if (run.snapshot.size() < run.dofs.size()) run.snapshot.resize(run.dofs.size(), 0.0);
+    if (run.lower.size() < run.dofs.size()) run.lower.resize(run.dofs.size(), 0.0);
+    if (run.upper.size() < run.dofs.size()) run.upper.resize(run.dofs.size(), 1.0);
     if (run.config_hash.empty()) run.config_hash = sha256_hex(run.config_text);
     if (run.started == 0) run.started = unix_now();
     Transaction tx(db_, path_);
@@ -177,14 +182,21 @@ std::int64_t Journal::begin_run(RunInfo run) {
     ins.bind(1, run.problem).bind(2, run.config_path).bind(3, run.config_text).bind(4, run.config_hash);
     ins.bind(5, run.started).bind(6, run.message).run();
     const std::int64_t id = sqlite3_last_insert_rowid(db_);
-    Statement dof(db_, "INSERT INTO run_dofs(run_id, idx, name, units, snapshot) VALUES (?,?,?,?,?)", path_);
+    Statement dof(
+        db_, "INSERT INTO run_dofs(run_id, idx, name, units, snapshot, lower, upper) VALUES (?,?,?,?,?,?,?)",
+        path_);
     for (std::size_t i = 0; i < run.dofs.size(); ++i)
         dof.bind(1, id)
             .bind(2, static_cast<int>(i))
             .bind(3, run.dofs[i])
             .bind(4, run.units[i])
             .bind(5, run.snapshot[i])
+            .bind(6, run.lower[i])
+            .bind(7, run.upper[i])
             .run();
+    Statement obj(db_, "INSERT INTO run_objectives(run_id, idx, name) VALUES (?,?,?)", path_);
+    for (std::size_t i = 0; i < run.objectives.size(); ++i)
+        obj.bind(1, id).bind(2, static_cast<int>(i)).bind(3, run.objectives[i]).run();
     tx.commit();
     return id;
 }
@@ -289,15 +301,22 @@ std::vector<RunInfo> Journal::runs() const {
         r.message = q.text(8);
         out.push_back(std::move(r));
     }
-    Statement d(db_, "SELECT name, units, snapshot FROM run_dofs WHERE run_id = ? ORDER BY idx", path_);
+    Statement d(db_, "SELECT name, units, snapshot, lower, upper FROM run_dofs WHERE run_id = ? ORDER BY idx",
+                path_);
+    Statement o(db_, "SELECT name FROM run_objectives WHERE run_id = ? ORDER BY idx", path_);
     for (auto& r : out) {
         d.bind(1, r.id);
         while (d.step()) {
             r.dofs.push_back(d.text(0));
             r.units.push_back(d.text(1));
             r.snapshot.push_back(d.real(2));
+            r.lower.push_back(d.real(3));
+            r.upper.push_back(d.real(4));
         }
         d.run();
+        o.bind(1, r.id);
+        while (o.step()) r.objectives.push_back(o.text(0));
+        o.run();
     }
     return out;
 }

@@ -33,10 +33,12 @@ struct RunInfo {
     std::string config_hash;  // SHA-256 of config_text
     std::vector<std::string> dofs;
     std::vector<std::string> units;
-    std::vector<double> snapshot;  // every DOF's readback when Start was written
-    double started = 0;            // Unix seconds
-    double ended = 0;              // 0 while running
-    std::string status;            // running, converged, stopped, failed, interrupted
+    std::vector<double> snapshot;         // every DOF's readback when Start was written
+    std::vector<double> lower, upper;     // search bounds per DOF (EGU)
+    std::vector<std::string> objectives;  // objective names, for reports
+    double started = 0;                   // Unix seconds
+    double ended = 0;                     // 0 while running
+    std::string status;                   // running, converged, stopped, failed, interrupted
     std::string message;
 };
 

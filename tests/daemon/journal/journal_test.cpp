@@ -25,6 +25,9 @@ RunInfo kb_run() {
     r.dofs = {"kbv_pitch", "kbv_trans"};
     r.units = {"mrad", "mm"};
     r.snapshot = {0.1, -0.2};
+    r.lower = {-0.5, -1.0};
+    r.upper = {0.5, 1.0};
+    r.objectives = {"flux", "sigma_x"};
     return r;
 }
 
@@ -76,6 +79,9 @@ TEST_CASE("The journal keeps runs, the exact config, samples, refits, events and
     CHECK(r.dofs == kb_run().dofs);
     CHECK(r.units == kb_run().units);
     CHECK(r.snapshot == kb_run().snapshot);
+    CHECK(r.lower == kb_run().lower);
+    CHECK(r.upper == kb_run().upper);
+    CHECK(r.objectives == kb_run().objectives);
     CHECK(r.status == "converged");
     CHECK(r.ended > 0);
     CHECK_FALSE(j.interrupted_run());

@@ -128,7 +128,7 @@ std::string export_json(const Journal& journal, std::int64_t run_id) {
     for (std::size_t i = 0; i < run.dofs.size(); ++i)
         os << (i ? "," : "") << "{\"name\":" << json_string(run.dofs[i])
            << ",\"units\":" << json_string(run.units[i]) << ",\"snapshot\":" << json_number(run.snapshot[i])
-           << "}";
+           << ",\"lower\":" << json_number(run.lower[i]) << ",\"upper\":" << json_number(run.upper[i]) << "}";
     os << "]},\n\"samples\":[";
     const auto samples = journal.samples(run_id);
     for (std::size_t i = 0; i < samples.size(); ++i) {

@@ -33,6 +33,7 @@ const std::vector<Subcommand>& subcommands() {
         {"demo", "run a full alignment on the embedded digital twin", cmd_demo},
         {"runs", "list the runs in the journal", cmd_runs},
         {"export", "write a run's samples as CSV and JSON", cmd_export},
+        {"report", "rebuild a run's report.html from the journal", cmd_report},
     };
     return table;
 }

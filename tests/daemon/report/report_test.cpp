@@ -1,11 +1,16 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <fstream>
 #include <regex>
+#include <sstream>
 
 #include "daemon/report/png.h"
 #include "daemon/report/report.h"
 #include "daemon/report/svg.h"
+#include "tests/support/subprocess.h"
 
 using namespace alignd::daemon;
 
@@ -118,4 +123,51 @@ TEST_CASE("Without a model the report says why instead of drawing slices") {
     const std::string html = render_report(two_dof_run(), {}, {}, {}, model);
     CHECK_THAT(html, Catch::Contains("too few valid samples"));
     CHECK_THAT(html, Catch::Contains("No camera frames"));
+}
+
+TEST_CASE("The report's model peaks where the samples do and is most certain near them") {
+    RunInfo run = two_dof_run();
+    std::vector<Sample> samples;
+    for (int i = 0; i < 25; ++i) {
+        Sample s;
+        s.seq = i;
+        const double a = -0.9 + 0.45 * (i % 5), b = -0.9 + 0.45 * (i / 5);
+        s.readbacks = {a, b};
+        s.valid = true;
+        s.fitness = -(a - 0.45) * (a - 0.45) - 4 * b * b;
+        samples.push_back(s);
+    }
+    const ModelView view = model_view(run, samples);
+    INFO(view.note);
+    REQUIRE(view.slices.size() == 2);
+    const auto& s0 = view.slices[0];
+    const auto peak = std::max_element(s0.mean.begin(), s0.mean.end()) - s0.mean.begin();
+    CHECK(s0.x[static_cast<std::size_t>(peak)] == Approx(0.45).margin(0.15));
+    REQUIRE(view.importance.size() == 2);
+    CHECK(view.importance[1] > view.importance[0]);  // b is the sharper direction
+}
+
+TEST_CASE("alignd report rebuilds report.html beside the journal from the journal alone") {
+    const auto data = alignd::test::scratch_dir("report-cmd");
+    std::int64_t id = 0;
+    {
+        Journal j(data + "/journal.sqlite");
+        RunInfo r = two_dof_run();
+        id = j.begin_run(r);
+        for (auto s : samples_of_a_bowl()) {
+            s.run_id = id;
+            j.record_sample(s);
+        }
+        j.end_run(id, "converged", "plateau");
+    }
+    alignd::test::Subprocess cmd({alignd::test::binary("daemon/alignd"), "report", "last", "--data", data},
+                                 {}, data + "/out.log");
+    REQUIRE(cmd.wait(std::chrono::seconds(60)) == 0);
+    const std::string path = data + "/runs/" + std::to_string(id) + "/report.html";
+    CHECK_THAT(cmd.log(), Catch::Contains(path));
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    CHECK_THAT(ss.str(), Catch::Contains("kbv_trans through the best point"));
+    CHECK_THAT(ss.str(), Catch::Contains("plateau"));
 }

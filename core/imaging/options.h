@@ -39,13 +39,14 @@ struct Roi {
 };
 
 struct AnalysisOptions {
-    // Hot and dead pixels: a pixel whose residual r = p - median3x3(p) satisfies
-    // |r| > bad_pixel_k * sigma_r (sigma_r = 1.4826 MAD of the residuals over the frame) and
-    // |r| > bad_pixel_contrast * |median3x3(p) - background| is replaced by median3x3(p).
-    // The contrast test keeps the true peak of a sharp spot (sigma >= 1.5 px) untouched.
+    // Hot and dead pixels: with r = p - median3x3(p), sigma_r = 1.4826 MAD of r over the frame and
+    // s = |median3x3(p) - background|, a pixel is replaced by median3x3(p) when |r| > bad_pixel_k
+    // sigma_r and either r > bad_pixel_contrast s (hot) or -r > bad_pixel_contrast s / 2 (dead).
+    // The contrast test keeps the true peak of a sharp spot untouched: a sampled Gaussian of
+    // sigma >= 1.5 px has no pixel more than 0.56 s above its neighbourhood median.
     bool reject_bad_pixels = true;
     double bad_pixel_k = 6.0;
-    double bad_pixel_contrast = 0.5;
+    double bad_pixel_contrast = 1.0;
 
     BackgroundMethod background = BackgroundMethod::border;
     int border_width = 8;                 // pixels, on each side of the ROI
@@ -71,15 +72,21 @@ struct AnalysisOptions {
     bool gaussian_fit = true;  // Gaussian + pedestal fit of the x and y projections
 
     // Quality labels.
-    double saturation_level = 0.0;  // raw counts; 0: the pixel type's full scale (none for floats)
-    double saturated_fraction =
-        0.0;                  // saturated fires when more than this fraction of beam pixels is saturated
-    int clip_margin = 0;      // clipped fires when a beam pixel is within this many pixels of the ROI edge
-    int min_spot_pixels = 4;  // a connected component above threshold smaller than this is noise
-    double spot_min_fraction =
-        0.02;                 // a second spot counts when its flux is at least this fraction of the main one
-    double min_snr = 8.0;     // no_beam fires when peak / noise is below this
-    int min_beam_pixels = 8;  // too_few_pixels fires when the main spot has fewer pixels
+    // Raw counts at which a pixel is saturated; 0: the pixel type's full scale (none for floats).
+    double saturation_level = 0.0;
+    // saturated fires when more than this fraction of the pixels above threshold is saturated
+    // (hot pixels that rejection replaced do not count).
+    double saturated_fraction = 0.001;
+    // clipped fires when a spot's pixel above threshold is within this many pixels of the ROI edge.
+    int clip_margin = 0;
+    // A connected component above threshold with fewer pixels is noise, not a spot.
+    int min_spot_pixels = 4;
+    // A second spot counts when its flux is at least this fraction of the main spot's.
+    double spot_min_fraction = 0.02;
+    // no_beam fires when peak / noise is below this.
+    double min_snr = 8.0;
+    // too_few_pixels fires when the main spot has fewer pixels above threshold.
+    int min_beam_pixels = 8;
 
     std::array<LabelEffect, kLabelCount> effect{LabelEffect::invalid, LabelEffect::invalid,
                                                 LabelEffect::invalid, LabelEffect::invalid,

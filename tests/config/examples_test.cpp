@@ -44,12 +44,14 @@ TEST_CASE("The twin examples name the twin's DOFs and its camera under the TWIN:
     const Beamline tes8 = load_file(alignd::test::source("config/examples/twin-tes8.yaml"), no_environment());
     names.clear();
     for (const auto& d : tes8.dofs) names.push_back(d.name);
-    CHECK(names == std::vector<std::string>{"kbv_pitch", "kbv_trans", "kbh_pitch", "kbh_trans", "tor_pitch",
-                                            "tor_trans", "tor_yaw", "tor_htrans"});
+    CHECK(names == std::vector<std::string>{"tor_pitch", "tor_trans", "tor_yaw", "tor_htrans", "kbv_pitch",
+                                            "kbv_trans", "kbh_pitch", "kbh_trans"});
     CHECK(tes8.name == "twin TES-like beamline (tes8)");
-    CHECK(tes8.agent.max_evaluations == 240);
-    CHECK(tes8.agent.batch == 4);             // from the tes8 file
-    CHECK(tes8.validity.min_flux == 1000.0);  // from the included kb4 file
+    CHECK(tes8.dofs[0].units == "urad");
+    CHECK(tes8.dofs[4].search.hi == 0.25);
+    CHECK(kb4.dofs[0].search.hi == 0.1);
+    CHECK(tes8.validity.min_flux == 1000.0);  // from the shared file
+    CHECK(tes8.cameras[0].roi->width == 640);
 }
 
 TEST_CASE("A -m macro on the command line renames every PV of an example") {

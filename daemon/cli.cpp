@@ -4,6 +4,8 @@
 #include <iostream>
 
 #include "daemon/cmd_analyze.h"
+#include "daemon/cmd_check.h"
+#include "daemon/commands.h"
 #include "epics/client.h"
 
 #ifndef ALIGND_VERSION
@@ -18,15 +20,11 @@ int cmd_version(const std::vector<std::string>&) {
     return 0;
 }
 
-int cmd_demo(const std::vector<std::string>&) {
-    std::cout << "alignd demo: the daemon, twin and agent are not built yet.\n"
-                 "What exists now: the build, the test suite (scripts/test.sh), alignd-bench memory.\n";
-    return 0;
-}
-
 void usage(std::ostream& os) {
     os << "usage: alignd <command> [options]\n\ncommands:\n";
-    for (const auto& c : subcommands()) os << "  " << c.name << std::string(14 - std::min<std::size_t>(13, c.name.size()), ' ') << c.summary << "\n";
+    for (const auto& c : subcommands())
+        os << "  " << c.name << std::string(14 - std::min<std::size_t>(13, c.name.size()), ' ') << c.summary
+           << "\n";
 }
 
 }  // namespace
@@ -34,8 +32,12 @@ void usage(std::ostream& os) {
 const std::vector<Subcommand>& subcommands() {
     static const std::vector<Subcommand> table{
         {"version", "print the version", cmd_version},
+        {"check", "validate a configuration, connect every PV it names and report", cmd_check},
         {"demo", "run a full alignment on the embedded digital twin", cmd_demo},
         {"analyze", "analyse a saved beam image (PNG, TIFF, .npy); prints one JSON object", cmd_analyze},
+        {"runs", "list the runs in the journal", cmd_runs},
+        {"export", "write a run's samples as CSV and JSON", cmd_export},
+        {"report", "rebuild a run's report.html from the journal", cmd_report},
     };
     return table;
 }

@@ -167,6 +167,7 @@ void Journal::exec(const char* sql) const {
 }
 
 std::int64_t Journal::begin_run(RunInfo run) {
+    std::lock_guard<std::recursive_mutex> lock(m_);
     if (run.units.size() < run.dofs.size()) run.units.resize(run.dofs.size());
     if (run.snapshot.size() < run.dofs.size()) run.snapshot.resize(run.dofs.size(), 0.0);
     if (run.lower.size() < run.dofs.size()) run.lower.resize(run.dofs.size(), 0.0);
@@ -202,6 +203,7 @@ std::int64_t Journal::begin_run(RunInfo run) {
 }
 
 void Journal::record_sample(const Sample& s) {
+    std::lock_guard<std::recursive_mutex> lock(m_);
     Transaction tx(db_, path_);
     Statement ins(
         db_,
@@ -251,6 +253,7 @@ void Journal::record_sample(const Sample& s) {
 }
 
 void Journal::record_refit(const Refit& r) {
+    std::lock_guard<std::recursive_mutex> lock(m_);
     Transaction tx(db_, path_);
     Statement ins(db_, "INSERT INTO refits(run_id, samples, model, t) VALUES (?,?,?,?)", path_);
     ins.bind(1, r.run_id).bind(2, r.samples).bind(3, r.model).bind(4, r.t == 0 ? unix_now() : r.t).run();
@@ -266,22 +269,26 @@ void Journal::record_refit(const Refit& r) {
 }
 
 void Journal::record_event(std::int64_t run_id, const Event& e) {
+    std::lock_guard<std::recursive_mutex> lock(m_);
     Statement ins(db_, "INSERT INTO events(run_id, t, state, message) VALUES (?,?,?,?)", path_);
     ins.bind(1, run_id).bind(2, e.t == 0 ? unix_now() : e.t).bind(3, e.state).bind(4, e.message).run();
 }
 
 void Journal::record_image(std::int64_t run_id, const BeamImage& img) {
+    std::lock_guard<std::recursive_mutex> lock(m_);
     Statement ins(db_, "INSERT OR REPLACE INTO images(run_id, label, width, height, png) VALUES (?,?,?,?,?)",
                   path_);
     ins.bind(1, run_id).bind(2, img.label).bind(3, img.width).bind(4, img.height).bind_blob(5, img.png).run();
 }
 
 void Journal::end_run(std::int64_t run_id, const std::string& status, const std::string& message) {
+    std::lock_guard<std::recursive_mutex> lock(m_);
     Statement up(db_, "UPDATE runs SET status = ?, message = ?, ended = ? WHERE id = ?", path_);
     up.bind(1, status).bind(2, message).bind(3, unix_now()).bind(4, run_id).run();
 }
 
 std::vector<RunInfo> Journal::runs() const {
+    std::lock_guard<std::recursive_mutex> lock(m_);
     std::vector<RunInfo> out;
     Statement q(db_,
                 "SELECT id, problem, config_path, config_text, config_hash, started, ended, status, message "
@@ -335,6 +342,7 @@ std::optional<RunInfo> Journal::interrupted_run() const {
 }
 
 std::vector<Sample> Journal::samples(std::int64_t run_id) const {
+    std::lock_guard<std::recursive_mutex> lock(m_);
     std::vector<Sample> out;
     std::vector<std::int64_t> ids;
     Statement q(db_,
@@ -386,6 +394,7 @@ std::vector<Sample> Journal::samples(std::int64_t run_id) const {
 }
 
 std::vector<Refit> Journal::refits(std::int64_t run_id) const {
+    std::lock_guard<std::recursive_mutex> lock(m_);
     std::vector<Refit> out;
     std::vector<std::int64_t> ids;
     Statement q(db_, "SELECT id, samples, model, t FROM refits WHERE run_id = ? ORDER BY id", path_);
@@ -409,6 +418,7 @@ std::vector<Refit> Journal::refits(std::int64_t run_id) const {
 }
 
 std::vector<Event> Journal::events(std::int64_t run_id) const {
+    std::lock_guard<std::recursive_mutex> lock(m_);
     std::vector<Event> out;
     Statement q(db_, "SELECT t, state, message FROM events WHERE run_id = ? ORDER BY rowid", path_);
     q.bind(1, run_id);
@@ -417,6 +427,7 @@ std::vector<Event> Journal::events(std::int64_t run_id) const {
 }
 
 std::vector<BeamImage> Journal::images(std::int64_t run_id) const {
+    std::lock_guard<std::recursive_mutex> lock(m_);
     std::vector<BeamImage> out;
     Statement q(db_, "SELECT label, width, height, png FROM images WHERE run_id = ? ORDER BY label", path_);
     q.bind(1, run_id);
@@ -426,6 +437,7 @@ std::vector<BeamImage> Journal::images(std::int64_t run_id) const {
 }
 
 bool Journal::intact() const {
+    std::lock_guard<std::recursive_mutex> lock(m_);
     Statement q(db_, "PRAGMA integrity_check", path_);
     return q.step() && q.text(0) == "ok";
 }

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <utility>
@@ -113,6 +114,9 @@ private:
     void exec(const char* sql) const;
     std::filesystem::path path_;
     sqlite3* db_ = nullptr;
+    // One connection shared by the run thread and the service loop: every public method holds
+    // this for its whole transaction, so transactions never interleave.
+    mutable std::recursive_mutex m_;
 };
 
 // Unix time now, in seconds.

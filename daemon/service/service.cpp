@@ -1,6 +1,7 @@
 #include "daemon/service/service.h"
 
 #include <signal.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <mutex>
@@ -122,7 +123,14 @@ private:
     std::vector<std::string> write_hosts() const {
         std::vector<std::string> hosts;
         for (const auto& p : problems_)
-            for (const auto& h : p->beamline.control.write_hosts) hosts.push_back(h);
+            for (const auto& h : p->beamline.control.write_hosts) {
+                hosts.push_back(h);
+                // "localhost" means this machine: CA clients announce its host name, not "localhost".
+                if (h == "localhost") {
+                    char name[256] = {};
+                    if (::gethostname(name, sizeof name - 1) == 0 && name[0]) hosts.emplace_back(name);
+                }
+            }
         return hosts;
     }
 

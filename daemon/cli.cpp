@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "daemon/commands.h"
+#include "daemon/cmd_analyze.h"
 #include "epics/client.h"
 
 #ifndef ALIGND_VERSION
@@ -34,6 +35,7 @@ const std::vector<Subcommand>& subcommands() {
         {"runs", "list the runs in the journal", cmd_runs},
         {"export", "write a run's samples as CSV and JSON", cmd_export},
         {"report", "rebuild a run's report.html from the journal", cmd_report},
+        {"analyze", "analyse a saved beam image (PNG, TIFF, .npy); prints one JSON object", cmd_analyze},
     };
     return table;
 }

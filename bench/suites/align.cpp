@@ -423,11 +423,14 @@ void bench_align(const Args& args) {
             routing = false;
         else if (a == "--no-ask-time")
             ask_time = false;
+        else if (a == "--ask-time")
+            ask_time = true;
         else
             throw InvalidInput("unknown option '" + a + "' for suite align");
     }
     if (problems.empty())
         for (const auto& e : bench_problems()) problems.push_back(e.name);
+    if (problems.size() == 1 && problems[0] == "none") problems.clear();
     if (routing) routing_case(args.quick);
     if (ask_time) ask_time_case(args.quick);
     for (const auto& name : problems) {

@@ -196,6 +196,19 @@ struct Agent::Impl {
         return x;
     }
 
+    // A valid reading with a fitness whose outcome constraints all hold: a candidate for the best point.
+    bool feasible(const HistoryEntry& h) const {
+        if (!h.valid || !std::isfinite(h.fitness)) return false;
+        for (int k : con_objs) {
+            const Objective& o = problem.objectives[k];
+            const auto it = h.outputs.find(o.name);
+            if (it == h.outputs.end()) return false;
+            const double g = apply_transform(o.transform, it->second);
+            if (!(g >= o.lower && g <= o.upper)) return false;
+        }
+        return true;
+    }
+
     int num_observations_told() const { return static_cast<int>(history.size()); }
 
     int num_valid_fitness() const {
@@ -347,12 +360,13 @@ struct Agent::Impl {
     AcquisitionContext context(const std::vector<ModelPtr>& outs) const {
         AcquisitionContext c;
         c.beta = opt.ucb_beta;
-        std::vector<Eigen::RowVectorXd> xs;
+        std::vector<Eigen::RowVectorXd> xs, feasible_xs;
         std::vector<double> fs;
         for (const auto& h : history)
             if (h.valid && std::isfinite(h.fitness)) {
                 xs.push_back(to_unit(h.x));
                 fs.push_back(h.fitness);
+                if (feasible(h)) feasible_xs.push_back(xs.back());
             }
         const Eigen::Map<const Eigen::VectorXd> f(fs.data(), static_cast<Eigen::Index>(fs.size()));
         c.baseline = f.minCoeff();
@@ -363,8 +377,11 @@ struct Agent::Impl {
         // observation when the fitness is not Gaussian.
         c.best_f = f.maxCoeff();
         if (ModelPtr fm = gaussian_fitness(outs)) {
-            Eigen::MatrixXd X(static_cast<Eigen::Index>(xs.size()), da);
-            for (std::size_t i = 0; i < xs.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = xs[i];
+            // Over the feasible points when there are any: an infeasible incumbent would make every
+            // feasible improvement look worthless.
+            const auto& inc = feasible_xs.empty() ? xs : feasible_xs;
+            Eigen::MatrixXd X(static_cast<Eigen::Index>(inc.size()), da);
+            for (std::size_t i = 0; i < inc.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = inc[i];
             c.best_f = fm->marginal_posterior(X).mean.maxCoeff();
         }
         std::vector<std::shared_ptr<const ValidityModel>> w;
@@ -453,7 +470,7 @@ struct Agent::Impl {
         double best_v = -std::numeric_limits<double>::infinity();
         std::vector<int> idx;
         for (std::size_t i = 0; i < history.size(); ++i)
-            if (history[i].valid && std::isfinite(history[i].fitness)) idx.push_back(static_cast<int>(i));
+            if (feasible(history[i])) idx.push_back(static_cast<int>(i));
         if (idx.empty()) return -1;
         Eigen::VectorXd v(static_cast<Eigen::Index>(idx.size()));
         ModelPtr fm = (by_model && models_ready) ? gaussian_fitness(fitness_models()) : nullptr;
@@ -477,7 +494,7 @@ struct Agent::Impl {
     double best_observed_fitness() const {
         double b = -std::numeric_limits<double>::infinity();
         for (const auto& h : history)
-            if (h.valid && std::isfinite(h.fitness)) b = std::max(b, h.fitness);
+            if (feasible(h)) b = std::max(b, h.fitness);
         return b;
     }
 

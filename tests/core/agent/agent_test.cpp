@@ -290,3 +290,27 @@ TEST_CASE("tell() rejects a NaN readback or a missing output and records nothing
     const Observation named = make_observation(agent.problem(), {{"x", 0.1}, {"y", 0.2}}, {{"f", 1.0}}, true);
     CHECK(named.x == std::vector<double>{0.1, 0.2});
 }
+
+TEST_CASE("An outcome constraint keeps the best point and the search inside the feasible region") {
+    Problem p = quadratic_problem();
+    Objective g;
+    g.name = "g";
+    g.target = Target::interval;
+    g.upper = 0.0;  // g = x - 0.1 <= 0: the unconstrained optimum x = 0.3 is infeasible
+    p.objectives.push_back(g);
+    AgentOptions o;
+    o.initial_points = 6;
+    o.raw_candidates = 256;
+    Agent agent(p, o, {0.0, 0.0});
+    while (agent.num_observations() < 20) {
+        const auto x = agent.ask(1).front();
+        Observation obs = observe(x, quadratic(x));
+        obs.outputs["g"] = x[0] - 0.1;
+        agent.tell(obs);
+    }
+    const BestPoint b = agent.best_observed();
+    REQUIRE(b.index >= 0);
+    CHECK(b.x[0] <= 0.1);
+    CHECK(b.fitness > -0.04 - 0.01);  // the constrained optimum is (0.1, -0.2) with f = -0.04
+    CHECK(agent.best().x[0] <= 0.1);
+}

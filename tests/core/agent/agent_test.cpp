@@ -314,3 +314,43 @@ TEST_CASE("An outcome constraint keeps the best point and the search inside the 
     CHECK(b.fitness > -0.04 - 0.01);  // the constrained optimum is (0.1, -0.2) with f = -0.04
     CHECK(agent.best().x[0] <= 0.1);
 }
+
+TEST_CASE("A trust region keeps proposals in a box around the best point that shrinks after failures") {
+    AgentOptions o;
+    o.initial_points = 6;
+    o.raw_candidates = 128;
+    o.trust_region = true;
+    o.trust_region_initial = 0.2;  // edge 0.2 of the range: +-0.2 in DOF units for a range of 2
+    Agent agent(quadratic_problem(), o, {0.0, 0.0});
+    run(agent, 6, 2, quadratic);
+    for (int i = 0; i < 4; ++i) {
+        const std::vector<double> centre = agent.best().x;
+        for (const auto& x : agent.ask(2)) {
+            // Edge 0.2 of the range, grown at most once by 1.5 on the way: within +-0.3 in DOF units.
+            CHECK(std::abs(x[0] - centre[0]) <= 1.5 * 0.2 + 1e-9);
+            CHECK(std::abs(x[1] - centre[1]) <= 1.5 * 0.2 + 1e-9);
+        }
+        std::vector<Observation> batch;
+        // A flat objective from here on: every batch is a failure and the region shrinks.
+        for (const auto& x : agent.ask(2)) batch.push_back(observe(x, -10.0));
+        agent.tell(batch);
+    }
+    const std::vector<double> centre = agent.best().x;
+    for (const auto& x : agent.ask(2)) {
+        // After four failures the edge is 0.2 * 0.7^4 = 0.048 of the range: +-0.048 in DOF units.
+        CHECK(std::abs(x[0] - centre[0]) <= 0.2 * std::pow(0.7, 4) + 1e-9);
+        CHECK(std::abs(x[1] - centre[1]) <= 0.2 * std::pow(0.7, 4) + 1e-9);
+    }
+}
+
+TEST_CASE("Refitting every k tells still conditions the models on every observation") {
+    AgentOptions o;
+    o.initial_points = 4;
+    o.raw_candidates = 128;
+    o.refit_every = 3;
+    Agent agent(quadratic_problem(), o, {0.0, 0.0});
+    run(agent, 16, 1, quadratic);
+    CHECK(agent.best_observed().fitness > -0.02);
+    // The posterior mean at the best observation matches it closely: the last points are in the model.
+    CHECK(agent.best().posterior_mean == Approx(agent.best().fitness).margin(0.02));
+}

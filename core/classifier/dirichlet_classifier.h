@@ -24,7 +24,9 @@ struct DirichletClassifierOptions {
     // (instead of learned around the data mean, which favours the majority class between points).
     bool balanced_mean = true;
     gp::GPOptions gp;  // for every class GP (noise is known per point; a floor is still learned)
-    gp::FitOptions fit;
+    // Class GPs are fitted with more restarts than the regression default: their objective, under
+    // the strongly heteroskedastic Dirichlet noise, has more local optima.
+    gp::FitOptions fit{.random_restarts = 4};
 };
 
 class DirichletClassifier : public alignd::ValidityModel {

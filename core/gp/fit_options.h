@@ -8,7 +8,7 @@ namespace alignd::gp {
 
 struct FitOptions {
     // Restarts from points drawn from the priors (within bounds), in addition to the warm start.
-    int random_restarts = 3;
+    int random_restarts = 2;
     // Start once from the previous fit's hyperparameters (or, before any fit, the prior modes).
     bool warm_start = true;
     int max_iterations = 150;  // objective evaluations per restart (NLopt maxeval)

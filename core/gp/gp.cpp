@@ -2,6 +2,7 @@
 
 #include <nlopt.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -16,7 +17,7 @@
 namespace alignd::gp {
 
 struct GaussianProcess::Workspace {
-    Eigen::MatrixXd Z, Kf, R, L, W;
+    Eigen::MatrixXd Z, Kf, R, L, W, Kinv;
     Eigen::VectorXd alpha;
     double jitter = 0.0;
 };
@@ -368,17 +369,18 @@ void GaussianProcess::lml_gradient(const Eigen::VectorXd& theta, const kernel::K
     grad.setZero();
     const Eigen::Index n = X_.rows();
     if (n == 0) return;
-    ws.W = Eigen::MatrixXd::Identity(n, n);
+    // Every n x n buffer lives in the workspace: reused across the optimizer's evaluations.
+    ws.W.setIdentity(n, n);
     ws.L.triangularView<Eigen::Lower>().solveInPlace(ws.W);  // L^-1
-    Eigen::MatrixXd Kinv(n, n);
-    Kinv.setZero();
-    Kinv.selfadjointView<Eigen::Lower>().rankUpdate(ws.W.transpose());  // L^-T L^-1
-    Kinv.triangularView<Eigen::StrictlyUpper>() = Kinv.transpose();
+    ws.Kinv.setZero(n, n);
+    ws.Kinv.selfadjointView<Eigen::Lower>().rankUpdate(ws.W.transpose());  // L^-T L^-1
+    ws.Kinv.triangularView<Eigen::StrictlyUpper>() = ws.Kinv.transpose();
     ws.W.noalias() = 0.5 * (ws.alpha * ws.alpha.transpose());
-    ws.W -= 0.5 * Kinv;
+    ws.W -= 0.5 * ws.Kinv;
+    const double trace_w = ws.W.trace();
     k.backprop_gram(X_, ws.Kf, ws.R, ws.W, grad.head(k.num_hyperparameters()));
     // dK/dlog noise = noise I; the jitter is not a hyperparameter.
-    grad(idx_noise()) = std::exp(theta(idx_noise())) * ws.W.trace();
+    grad(idx_noise()) = std::exp(theta(idx_noise())) * trace_w;
     grad(idx_mean()) = ws.alpha.sum();  // d/dm of -1/2 (y - m)^T K^-1 (y - m)
 }
 
@@ -650,31 +652,37 @@ MarginalPosterior GaussianProcess::marginal_posterior(const Eigen::MatrixXd& X, 
     check_points(X, dim_, "marginal_posterior");
     const Eigen::Index q = X.rows(), n = X_.rows();
     const double s = y_scale_, s2 = y_scale_ * y_scale_;
-    const Eigen::MatrixXd Zs = kernel_.transform_inputs(X);
+    const Eigen::MatrixXd Zs = kernel_.transform_inputs(X);  // T applied once per call
     MarginalPosterior post;
     post.mean = Eigen::VectorXd::Constant(q, mean_constant());
     post.variance = Eigen::VectorXd::Constant(q, kernel_.outputscale());
-    Eigen::MatrixXd Ks, V;
+    if (with_gradient) {
+        post.dmean = Eigen::MatrixXd::Zero(q, dim_);
+        post.dvariance = Eigen::MatrixXd::Zero(q, dim_);
+    }
     if (n > 0) {
-        kernel_.gram(Zs, Z_, Ks);
-        post.mean.noalias() += Ks * alpha_;
-        V = Ks.transpose();
-        L_.triangularView<Eigen::Lower>().solveInPlace(V);
-        post.variance -= V.colwise().squaredNorm().transpose();
+        // Blocks of 64 points keep the q x n buffers small (cache-resident, allocated once per call).
+        constexpr Eigen::Index kBlock = 64;
+        Eigen::MatrixXd Zb, Ks, V, J;
+        for (Eigen::Index start = 0; start < q; start += kBlock) {
+            const Eigen::Index m = std::min(kBlock, q - start);
+            Zb = Zs.middleRows(start, m);
+            kernel_.gram(Zb, Z_, Ks);  // m x n
+            post.mean.segment(start, m).noalias() += Ks * alpha_;
+            V = Ks.transpose();
+            L_.triangularView<Eigen::Lower>().solveInPlace(V);  // L^-1 K(X, x*)
+            post.variance.segment(start, m) -= V.colwise().squaredNorm().transpose();
+            if (!with_gradient) continue;
+            L_.transpose().triangularView<Eigen::Upper>().solveInPlace(V);  // now K^-1 K(X, x*)
+            for (Eigen::Index i = 0; i < m; ++i) {
+                kernel_.gradient_x(Zb.row(i), Z_, J);
+                post.dmean.row(start + i).noalias() = s * (alpha_.transpose() * J);
+                post.dvariance.row(start + i).noalias() = (-2.0 * s2) * (V.col(i).transpose() * J);
+            }
+        }
     }
-    post.variance = (post.variance.array().max(0.0)) * s2;
+    post.variance = post.variance.array().max(0.0) * s2;  // round-off below 0 is clipped
     post.mean = post.mean.array() * s + y_mean_;
-    if (!with_gradient) return post;
-    post.dmean = Eigen::MatrixXd::Zero(q, dim_);
-    post.dvariance = Eigen::MatrixXd::Zero(q, dim_);
-    if (n == 0) return post;
-    L_.transpose().triangularView<Eigen::Upper>().solveInPlace(V);  // now K^-1 K(X, X*)
-    Eigen::MatrixXd J;
-    for (Eigen::Index i = 0; i < q; ++i) {
-        kernel_.gradient_x(Zs.row(i), Z_, J);
-        post.dmean.row(i).noalias() = s * (alpha_.transpose() * J);
-        post.dvariance.row(i).noalias() = (-2.0 * s2) * (V.col(i).transpose() * J);
-    }
     return post;
 }
 

@@ -43,9 +43,10 @@ public:
 
     // Chain rule through a symmetric Gram matrix K(X, X): given W = d objective / d K (n x n,
     // symmetric) and R (the distances gram() produced), adds d objective / d theta to `grad`
-    // (size num_hyperparameters()). Cost O(n^2 d + n d^2) plus one 2m x 2m exponential per group.
+    // (size num_hyperparameters()). W is overwritten (used as scratch, no n x n allocation).
+    // Cost O(n^2 d + n d^2) plus one 2m x 2m exponential per group.
     void backprop_gram(const Eigen::MatrixXd& X, const Eigen::MatrixXd& K, const Eigen::MatrixXd& R,
-                       const Eigen::MatrixXd& W, Eigen::Ref<Eigen::VectorXd> grad) const;
+                       Eigen::MatrixXd& W, Eigen::Ref<Eigen::VectorXd> grad) const;
 
     // Gradient in x of k(x, x2_j) for every row j: returns n2 x d, row j = d k(x, x2_j) / d x,
     // = a^2 f'(r)/r T^T (T x - z2_j). `z` is T x.

@@ -193,7 +193,7 @@ TEST_CASE("A warm refit starts from the previous fit and does at least as well a
     gp::GaussianProcess model(3);
     model.set_data(X.topRows(20), y.head(20));
     const gp::FitReport cold = model.fit();
-    CHECK(cold.restart_objectives.size() == 4);
+    CHECK(cold.restart_objectives.size() == 3);
     CHECK(cold.iterations > 0);
     CHECK(cold.total_evaluations >= cold.iterations);
     CHECK(cold.objective == Approx(model.objective()));

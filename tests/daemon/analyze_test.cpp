@@ -3,7 +3,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <regex>
 #include <string>
 
 #include "core/imaging/analyzer.h"
@@ -20,10 +19,12 @@ namespace {
 
 // The number after "key": in the command's one-line JSON (NaN prints as null).
 double json_number(const std::string& json, const std::string& key) {
-    const std::regex re("\"" + key + "\":(null|[-+0-9.eE]+)");
-    std::smatch m;
-    if (!std::regex_search(json, m, re)) FAIL("no key " << key << " in " << json);
-    return m[1] == "null" ? std::nan("") : std::stod(m[1]);
+    const std::string tag = "\"" + key + "\":";
+    const auto at = json.find(tag);
+    if (at == std::string::npos) FAIL("no key " << key << " in " << json);
+    const std::string value =
+        json.substr(at + tag.size(), json.find_first_of(",}", at + tag.size()) - at - tag.size());
+    return value == "null" ? std::nan("") : std::stod(value);
 }
 
 std::string run_analyze(const std::vector<std::string>& args, int expect_status = 0) {

@@ -61,7 +61,10 @@ TEST_CASE("analyze rejects an empty view and an ROI outside the frame") {
     CHECK_THROWS_WITH(analyze(view(px.data(), 64, 64), o), Catch::Contains("outside the 64x64 frame"));
 }
 
-// Counting allocator: the Analyzer must not allocate per frame once warmed up.
+// Counting allocator: the Analyzer must not allocate per frame once warmed up. AddressSanitizer
+// owns operator new itself (a replacement here makes it report every Catch2 delete as a
+// mismatch), so the check runs in the plain build only.
+#if !defined(__SANITIZE_ADDRESS__)
 namespace {
 thread_local long g_allocations = 0;
 }
@@ -98,3 +101,4 @@ TEST_CASE("An Analyzer allocates nothing per frame after the first frame") {
     CHECK(g_allocations - before == 0);
     CHECK(flux > 0);
 }
+#endif  // !__SANITIZE_ADDRESS__

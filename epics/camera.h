@@ -39,6 +39,9 @@ struct CameraConfig {
     // Counter mode: frames to let pass before the one returned, so that its exposure started after
     // the call (1 by default: the frame in progress at the call may straddle a move).
     int skip_frames = 1;
+    // Acquire mode: put cam1:ImageMode = Single (0) at connect, since in areaDetector's default
+    // Continuous mode the Acquire put-callback completes only when acquisition is stopped.
+    bool single_mode = true;
     double timeout = 10.0;  // seconds per frame (trigger + readout)
     double connect_timeout = 5.0;
     // Optional shutter for dark frames: this PV is put to `shutter_closed` during capture_dark()

@@ -216,6 +216,11 @@ Camera::Camera(const Context& ctx, CameraConfig config) : impl_(std::make_unique
     try {
         for (auto* ch : {&m.acquire, &m.counter, &m.size0, &m.size1, &m.data_type, &m.array, &m.shutter})
             if (*ch) (*ch)->wait_connected(m.cfg.connect_timeout);
+        if (m.cfg.trigger == Trigger::Acquire && m.cfg.single_mode) {
+            Channel mode(ctx, m.cam("ImageMode"));
+            mode.wait_connected(m.cfg.connect_timeout);
+            mode.put_wait(std::uint16_t{0}, m.cfg.connect_timeout);
+        }
     } catch (const CaError& e) {
         m.fail(std::string("cannot connect: ") + e.what());
     }

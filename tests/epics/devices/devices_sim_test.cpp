@@ -207,7 +207,10 @@ TEST_CASE("A triggered camera frame matches the camera's model pixel for pixel")
     SimCamera sim(*lb.server, "SIM:");
     CameraConfig cc;
     cc.prefix = "SIM:";
+    Channel mode(lb.ctx, "SIM:cam1:ImageMode");
+    CHECK(mode.get<std::uint16_t>() == 2);  // areaDetector's default, Continuous
     Camera cam(lb.ctx, cc);
+    CHECK(mode.get<EnumValue>().text == "Single");  // set at connect for Acquire triggering
     const Frame f = cam.acquire();
     CHECK(f.width == sim.width);
     CHECK(f.height == sim.height);

@@ -163,6 +163,9 @@ public:
         acquire_ = epics::SharedPV(NativeType::Enum, 1, std::int32_t{0}, acq);
         counter_ = epics::SharedPV(NativeType::Long, 1, std::int32_t{0});
         array_ = epics::SharedPV(NativeType::Short, 4096 * 4096, std::vector<std::uint16_t>{});
+        epics::Metadata modes;
+        modes.enum_strings = {"Single", "Multiple", "Continuous"};
+        server.add(prefix + "cam1:ImageMode", epics::SharedPV(NativeType::Enum, 1, std::int32_t{2}, modes));
         server.add(prefix + "cam1:Acquire", acquire_);
         server.add(prefix + "cam1:ArrayCounter_RBV", counter_);
         server.add(prefix + "cam1:ArraySize0_RBV", epics::SharedPV(NativeType::Long, 1, std::int32_t{width}));

@@ -382,7 +382,8 @@ void Channel::put(const T& value) const {
 }
 
 template <class T>
-PutCompletion Channel::put_callback(const T& value, std::function<void(bool, const std::string&)> done) const {
+PutCompletion Channel::put_callback(const T& value,
+                                    std::function<void(bool, const std::string&)> done) const {
     state_->attach();
     if (!connected()) throw CaError(state_->name, "put-callback", ca::ECA_DISCONN, "");
     const Encoded e = encode(value, field_type(state_->id));
@@ -427,9 +428,9 @@ void PutCompletion::wait_or_throw(double timeout) const {
                       "not completed within " + std::to_string(timeout) + " s");
 }
 
-#define ALIGND_CA_VALUE_TYPE(T)                                                                             \
-    template Timed<T> Channel::get_timed<T>(double) const;                                                  \
-    template void Channel::put<T>(const T&) const;                                                          \
+#define ALIGND_CA_VALUE_TYPE(T)                                                                              \
+    template Timed<T> Channel::get_timed<T>(double) const;                                                   \
+    template void Channel::put<T>(const T&) const;                                                           \
     template PutCompletion Channel::put_callback<T>(const T&, std::function<void(bool, const std::string&)>) \
         const;
 ALIGND_CA_VALUE_TYPE(double)

@@ -56,5 +56,7 @@ std::unique_ptr<BenchProblem> make_branin();
 std::unique_ptr<BenchProblem> make_hartmann6();
 std::unique_ptr<BenchProblem> make_b4(bool noisy);
 std::unique_ptr<BenchProblem> make_b8(bool noisy);
+std::unique_ptr<BenchProblem> make_twin_kb4();
+std::unique_ptr<BenchProblem> make_twin_tes8();
 
 }  // namespace alignd::bench

@@ -23,6 +23,8 @@ const std::vector<BenchProblemEntry>& bench_problems() {
         {"hartmann6", [] { return make_hartmann6(); }},   {"b4", [] { return make_b4(false); }},
         {"b4-noisy", [] { return make_b4(true); }},       {"b8", [] { return make_b8(false); }},
         {"b8-noisy", [] { return make_b8(true); }},
+        {"twin-kb4", [] { return make_twin_kb4(); }},
+        {"twin-tes8", [] { return make_twin_tes8(); }},
     };
     return table;
 }

@@ -116,28 +116,31 @@ TEST_CASE("The optics follow the elements, not the motor readbacks") {
 }
 
 TEST_CASE("The in-process twin measures through core imaging and reports regret against the record") {
-    alignd::twin::InProcessTwin twin("kb4", 3);
+    const alignd::twin::InProcessTwin twin("kb4", 3);
     const Variant& v = twin.variant();
-    const Measurement best = twin.measure(v.optimum);
+    const Measurement best = twin.measure(v.optimum, 1);
     REQUIRE(best.valid);
     CHECK(twin.regret(v.optimum) == Approx(0.0).margin(1e-6));
     CHECK(best.true_fitness == Approx(v.optimum_fitness).margin(1e-6));
+    // The camera's fitness is in the model's units: it agrees with the truth to within the pixel
+    // integration (px^2/12 on each variance) and the noise.
+    CHECK(best.fitness == Approx(best.true_fitness).margin(0.15));
     const std::vector<double> start(v.dim(), 0.0);
-    const Measurement first = twin.measure(start);
+    const Measurement first = twin.measure(start, 2);
     REQUIRE(first.valid);
     CHECK(twin.regret(start) > 0.5);
-    // The camera's fitness orders the two points as the truth does.
-    const auto fit = [](const Measurement& m) {
-        return std::log(m.flux) - std::log(m.sigma_x) - std::log(m.sigma_y);
-    };
-    CHECK(fit(best) > fit(first));
+    CHECK(first.fitness == Approx(first.true_fitness).margin(0.15));
+    CHECK(best.fitness > first.fitness);
+    // The same noise seed gives the same frame.
+    CHECK(twin.measure(start, 2).fitness == first.fitness);
     // Far off, the frame is invalid and says why.
     const Variant tes8 = make_variant("tes8");
-    alignd::twin::InProcessTwin wide("tes8", 3);
+    const alignd::twin::InProcessTwin wide("tes8", 3);
     std::vector<double> corner(tes8.dim(), 0.0);
     corner[tes8.index_of("kbv_pitch")] = -0.25;
     corner[tes8.index_of("kbv_trans")] = -0.25;
-    const Measurement lost = wide.measure(corner);
+    const Measurement lost = wide.measure(corner, 4);
     CHECK_FALSE(lost.valid);
     CHECK_FALSE(lost.reason.empty());
+    CHECK(std::isnan(lost.fitness));
 }

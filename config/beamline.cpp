@@ -714,7 +714,8 @@ void read_agent(Ctx& ctx, const Node* section, Beamline& b) {
                   "'beta' in agent applies to acquisition: ucb only; remove it or set "
                   "acquisition: ucb");
     a.batch = int(f.integer("batch", 1).value_or(1));
-    if (auto s = f.choice("batch_strategy", {"joint", "sequential_greedy"})) a.batch_strategy = *s;
+    if (auto s = f.choice("batch_strategy", {"joint", "sequential_greedy", "kriging_believer"}))
+        a.batch_strategy = *s;
     if (auto k = f.choice("kernel", {"latent", "ard", "isotropic"})) a.kernel = *k;
     a.route = f.boolean("route").value_or(a.route);
     a.cost_aware = f.boolean("cost_aware").value_or(a.cost_aware);

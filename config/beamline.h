@@ -132,7 +132,7 @@ struct AgentSettings {
     std::string acquisition = "logei";                   // ei, logei, pi, ucb, em
     double beta = 4.0;                                   // UCB exploration weight
     int batch = 1;                                       // points per ask
-    std::string batch_strategy = "joint";                // joint, sequential_greedy
+    std::string batch_strategy = "joint";                // joint, sequential_greedy, kriging_believer
     std::string kernel = "latent";                       // latent, ard, isotropic
     bool route = true;                                   // order each batch by least move time
     bool cost_aware = false;                             // EI per second of travel

@@ -72,8 +72,9 @@ AgentOptions to_agent_options(const Beamline& b, const std::vector<double>& curr
                                                        {"ucb", AcquisitionKind::upper_confidence_bound},
                                                        {"em", AcquisitionKind::expected_mean}};
     o.acquisition = kinds.at(a.acquisition);
-    o.batch_strategy =
-        a.batch_strategy == "sequential_greedy" ? BatchStrategy::sequential_greedy : BatchStrategy::joint;
+    o.batch_strategy = a.batch_strategy == "sequential_greedy"  ? BatchStrategy::sequential_greedy
+                       : a.batch_strategy == "kriging_believer" ? BatchStrategy::kriging_believer
+                                                                : BatchStrategy::joint;
     o.ucb_beta = a.beta;
     o.kernel = a.kernel == "ard"         ? KernelTransform::ard
                : a.kernel == "isotropic" ? KernelTransform::isotropic

@@ -3,6 +3,7 @@
 #include <exception>
 #include <iostream>
 
+#include "daemon/cmd_ask_tell.h"
 #include "daemon/cmd_check.h"
 #include "daemon/commands.h"
 #include "epics/client.h"
@@ -32,6 +33,7 @@ const std::vector<Subcommand>& subcommands() {
     static const std::vector<Subcommand> table{
         {"version", "print the version", cmd_version},
         {"check", "validate a configuration, connect every PV it names and report", cmd_check},
+        {"ask-tell", "serve the agent over JSON lines on stdin/stdout, without EPICS", cmd_ask_tell},
         {"demo", "run a full alignment on the embedded digital twin", cmd_demo},
         {"runs", "list the runs in the journal", cmd_runs},
         {"export", "write a run's samples as CSV and JSON", cmd_export},

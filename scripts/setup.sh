@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libnlopt-dev libnlopt-cxx-dev libspdlog-dev libfmt-dev libyaml-cpp-dev catch2
+  nlohmann-json3-dev
   libca-dev libcom-dev
   libsqlite3-dev libpng-dev libtiff-dev zlib1g-dev
   clang libclang-rt-14-dev

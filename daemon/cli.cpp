@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "daemon/cmd_analyze.h"
+#include "daemon/cmd_ask_tell.h"
 #include "daemon/cmd_check.h"
 #include "daemon/commands.h"
 #include "epics/client.h"
@@ -33,6 +34,7 @@ const std::vector<Subcommand>& subcommands() {
     static const std::vector<Subcommand> table{
         {"version", "print the version", cmd_version},
         {"check", "validate a configuration, connect every PV it names and report", cmd_check},
+        {"ask-tell", "serve the agent over JSON lines on stdin/stdout, without EPICS", cmd_ask_tell},
         {"demo", "run a full alignment on the embedded digital twin", cmd_demo},
         {"analyze", "analyse a saved beam image (PNG, TIFF, .npy); prints one JSON object", cmd_analyze},
         {"runs", "list the runs in the journal", cmd_runs},

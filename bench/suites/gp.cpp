@@ -3,7 +3,11 @@
 // per point in batches of 1024, and one evaluation of the penalized LML with its gradient.
 // Targets (issue 3), one thread, latent Matern-5/2, d = 8, n = 128: refit < 30 ms, fit < 150 ms,
 // predict < 10 us per point.
+#include <time.h>
+
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -14,6 +18,31 @@
 namespace alignd::bench {
 
 namespace {
+
+// Medians of wall-clock and thread-CPU seconds of fn() over the same runs. The machine is shared, so
+// wall-clock (the *_ms and *_us fields) includes time spent waiting for a core; the *_cpu fields
+// do not (one thread: Eigen is not built with OpenMP here).
+struct Timing {
+    double wall = 0.0, cpu = 0.0;
+};
+double thread_cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+Timing measure(const std::function<void()>& fn, int repeats) {
+    std::vector<double> wall, cpu;
+    for (int i = 0; i < repeats; ++i) {
+        const auto w0 = Clock::now();
+        const double c0 = thread_cpu_seconds();
+        fn();
+        cpu.push_back(thread_cpu_seconds() - c0);
+        wall.push_back(seconds_since(w0));
+    }
+    std::sort(wall.begin(), wall.end());
+    std::sort(cpu.begin(), cpu.end());
+    return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
+}
 
 // A smooth test function with one coupled pair of axes (as a beamline pitch/translation pair).
 Eigen::VectorXd objective(const Eigen::MatrixXd& X) {
@@ -40,7 +69,7 @@ void run_case(kernel::Radial radial, kernel::TransformKind transform, int d, int
     const int reps = quick ? 1 : (n <= 128 ? 3 : 1);
     gp::FitReport cold;
     gp::GaussianProcess fitted(d, opt);
-    const double fit_s = median_seconds(
+    const Timing fit_s = measure(
         [&] {
             gp::GaussianProcess model(d, opt);
             model.set_data(X, y);
@@ -52,7 +81,7 @@ void run_case(kernel::Radial radial, kernel::TransformKind transform, int d, int
     gp::FitOptions warm;
     warm.random_restarts = 0;
     gp::FitReport refit;
-    const double refit_s = median_seconds(
+    const Timing refit_s = measure(
         [&] {
             gp::GaussianProcess model = fitted;
             model.add_observations(Xall.bottomRows(1), yall.tail(1));
@@ -61,7 +90,7 @@ void run_case(kernel::Radial radial, kernel::TransformKind transform, int d, int
         reps + 2);
 
     double sink = 0.0;
-    const double predict_s = median_seconds(
+    const Timing predict_s = measure(
         [&] {
             const MarginalPosterior m = fitted.marginal_posterior(Xq);
             sink += m.mean(0) + m.variance(0);
@@ -69,12 +98,11 @@ void run_case(kernel::Radial radial, kernel::TransformKind transform, int d, int
         quick ? 3 : 7);
     Eigen::VectorXd grad;
     const int grad_loops = n <= 128 ? 10 : 2;
-    const double grad_s = median_seconds(
-                              [&] {
-                                  for (int i = 0; i < grad_loops; ++i) sink += fitted.objective(&grad);
-                              },
-                              quick ? 3 : 5) /
-                          grad_loops;
+    const Timing grad_s = measure(
+        [&] {
+            for (int i = 0; i < grad_loops; ++i) sink += fitted.objective(&grad);
+        },
+        quick ? 3 : 5);
 
     JsonLine("gp", kernel::to_string(radial) + "_" + kernel::to_string(transform) + "_d" + std::to_string(d) +
                        "_n" + std::to_string(n))
@@ -83,13 +111,17 @@ void run_case(kernel::Radial radial, kernel::TransformKind transform, int d, int
         .add("d", d)
         .add("n", n)
         .add("hyperparameters", fitted.num_hyperparameters())
-        .add("fit_ms", fit_s * 1e3)
+        .add("fit_ms", fit_s.wall * 1e3)
+        .add("fit_cpu_ms", fit_s.cpu * 1e3)
         .add("fit_evaluations", cold.total_evaluations)
         .add("fit_winning_restart", cold.winning_restart)
-        .add("refit_ms", refit_s * 1e3)
+        .add("refit_ms", refit_s.wall * 1e3)
+        .add("refit_cpu_ms", refit_s.cpu * 1e3)
         .add("refit_evaluations", refit.total_evaluations)
-        .add("predict_us", predict_s * 1e6 / 1024.0)
-        .add("lml_grad_us", grad_s * 1e6)
+        .add("predict_us", predict_s.wall * 1e6 / 1024.0)
+        .add("predict_cpu_us", predict_s.cpu * 1e6 / 1024.0)
+        .add("lml_grad_us", grad_s.wall * 1e6 / grad_loops)
+        .add("lml_grad_cpu_us", grad_s.cpu * 1e6 / grad_loops)
         .add("objective", cold.objective)
         .add("finite", std::isfinite(sink))
         .print();

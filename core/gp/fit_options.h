@@ -12,7 +12,7 @@ struct FitOptions {
     // Start once from the previous fit's hyperparameters (or, before any fit, the prior modes).
     bool warm_start = true;
     int max_iterations = 150;  // objective evaluations per restart (NLopt maxeval)
-    double ftol_rel = 1e-7;    // relative tolerance on the objective
+    double ftol_rel = 1e-6;    // relative tolerance on the objective
     double xtol_rel = 1e-6;    // relative tolerance on the log-hyperparameters
     std::uint64_t seed = 0;    // for the random restarts
 };

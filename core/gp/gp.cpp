@@ -385,10 +385,10 @@ void GaussianProcess::lml_gradient(const Eigen::VectorXd& theta, const kernel::K
 }
 
 double GaussianProcess::log_marginal_likelihood() const {
-    Workspace ws;
-    ws.L = L_;
-    ws.alpha = alpha_;
-    return lml(theta_, ws);
+    const Eigen::Index n = X_.rows();
+    if (n == 0) return 0.0;
+    const double fit_term = (y_std_.array() - mean_constant()).matrix().dot(alpha_);
+    return -0.5 * fit_term - L_.diagonal().array().log().sum() - 0.5 * static_cast<double>(n) * kLogTwoPi;
 }
 
 Eigen::VectorXd GaussianProcess::log_marginal_likelihood_gradient() const {

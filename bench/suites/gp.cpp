@@ -1,6 +1,8 @@
 // Suite "gp": the Gaussian-process engine. One line per (kernel, transform, d, n): cold fit with the
 // default restarts, warm refit after one more observation, marginal prediction (mean and variance)
-// per point in batches of 1024, and one evaluation of the penalized LML with its gradient.
+// per point in batches of 1024, and one evaluation of the penalized LML with its gradient through
+// the public API (lml_grad_*, which allocates its n x n workspace per call; inside a fit the
+// workspace is reused, fit_eval_cpu_us is the cost per objective evaluation there).
 // Targets (issue 3), one thread, latent Matern-5/2, d = 8, n = 128: refit < 30 ms, fit < 150 ms,
 // predict < 10 us per point.
 #include <time.h>
@@ -114,6 +116,7 @@ void run_case(kernel::Radial radial, kernel::TransformKind transform, int d, int
         .add("fit_ms", fit_s.wall * 1e3)
         .add("fit_cpu_ms", fit_s.cpu * 1e3)
         .add("fit_evaluations", cold.total_evaluations)
+        .add("fit_eval_cpu_us", fit_s.cpu * 1e6 / std::max(1, cold.total_evaluations))
         .add("fit_winning_restart", cold.winning_restart)
         .add("refit_ms", refit_s.wall * 1e3)
         .add("refit_cpu_ms", refit_s.cpu * 1e3)

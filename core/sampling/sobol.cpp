@@ -95,11 +95,13 @@ Eigen::MatrixXd SobolSequence::draw(int n) {
         if (index_ >= (std::uint64_t{1} << kBits))
             throw InvalidInput("Sobol sequence: more than 2^32 points requested");
         for (int j = 0; j < dim_; ++j) points(i, j) = state_[static_cast<std::size_t>(j)] * kScale;
-        // Antonov-Saleev: the next point flips the direction number of the lowest zero bit of i.
+        // Antonov-Saleev: the next point flips the direction number of the lowest zero bit of i
+        // (there is none after the last of the 2^32 points).
         const int c = std::countr_one(index_);
-        for (int j = 0; j < dim_; ++j)
-            state_[static_cast<std::size_t>(j)] ^=
-                direction_[static_cast<std::size_t>(j) * kBits + static_cast<std::size_t>(c)];
+        if (c < kBits)
+            for (int j = 0; j < dim_; ++j)
+                state_[static_cast<std::size_t>(j)] ^=
+                    direction_[static_cast<std::size_t>(j) * kBits + static_cast<std::size_t>(c)];
         ++index_;
     }
     return points;

@@ -65,7 +65,7 @@ void check_recovery(int d, double angle_deg) {
     const double err = angle_degrees(v, g.u);
     const double rmse_latent = std::sqrt((latent.marginal_posterior(Xt).mean - yt).squaredNorm() / 400.0);
     const double rmse_ard = std::sqrt((ard.marginal_posterior(Xt).mean - yt).squaredNorm() / 400.0);
-    INFO("d = " << d << ": direction error " << err << " deg; LML latent " << latent.log_marginal_likelihood()
+    WARN("d = " << d << ": direction error " << err << " deg; LML latent " << latent.log_marginal_likelihood()
                 << " vs ARD " << ard.log_marginal_likelihood() << "; held-out RMSE latent " << rmse_latent
                 << " vs ARD " << rmse_ard << "; fits " << rl.seconds << " s and " << ra.seconds << " s");
     CHECK(err < 5.0);

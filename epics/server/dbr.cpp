@@ -84,6 +84,11 @@ D cvt(S s) {
         if (s >= static_cast<S>(std::numeric_limits<D>::max())) return std::numeric_limits<D>::max();
         if (s <= static_cast<S>(std::numeric_limits<D>::min())) return std::numeric_limits<D>::min();
         return static_cast<D>(s);
+    } else if constexpr (std::is_same_v<D, float> && std::is_same_v<S, double>) {
+        // Out of float's range the cast is undefined: saturate to infinity as IEEE rounding would.
+        if (s > std::numeric_limits<float>::max()) return std::numeric_limits<float>::infinity();
+        if (s < -std::numeric_limits<float>::max()) return -std::numeric_limits<float>::infinity();
+        return static_cast<float>(s);
     } else {
         return static_cast<D>(s);
     }

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <string>
 
 #include "epics/server/circuit.h"
@@ -33,10 +34,14 @@ double number_of(const Value& v, std::size_t i, const Metadata& meta, const std:
 
 template <class D>
 D clamp_to(double d) {
-    if (std::isnan(d)) return 0;
     if constexpr (std::is_integral_v<D>) {
+        if (std::isnan(d)) return 0;
         if (d >= double(std::numeric_limits<D>::max())) return std::numeric_limits<D>::max();
         if (d <= double(std::numeric_limits<D>::min())) return std::numeric_limits<D>::min();
+    } else if constexpr (std::is_same_v<D, float>) {
+        // Beyond float's range the cast is undefined: saturate to infinity.
+        if (d > std::numeric_limits<float>::max()) return std::numeric_limits<float>::infinity();
+        if (d < -std::numeric_limits<float>::max()) return -std::numeric_limits<float>::infinity();
     }
     return static_cast<D>(d);
 }

@@ -420,3 +420,29 @@ TEST_CASE("Many clients at once each get their own monitor updates") {
     pvs["T:LONG"].post(std::int32_t{1234});
     for (auto& c : clients) CHECK(wire::get32(c->expect(wire::cmd::EVENT_ADD).payload.data()) == 1234u);
 }
+
+TEST_CASE("A subscriber that stops reading is dropped after the send timeout and never delays others") {
+    test::TestPVs pvs(epics::ServerConfig().send_timeout(std::chrono::milliseconds(300)));
+    RawClient stuck(pvs.server->tcp_port());
+    stuck.handshake();
+    const auto img = stuck.create("T:IMAGE", 1);
+    stuck.send(wire::cmd::EVENT_ADD, DBR_SHORT, 0, img.sid, 7,
+               event_payload(1));  // 4 MiB updates, never read
+    RawClient other(pvs.server->tcp_port());
+    other.handshake();
+    const auto d = other.create("T:DOUBLE", 1);
+    other.send(wire::cmd::EVENT_ADD, DBR_DOUBLE, 1, d.sid, 9, event_payload(1));
+    other.expect(wire::cmd::EVENT_ADD);
+    std::vector<std::uint16_t> frame(test::TestPVs::kImageElements, 1);
+    for (int i = 0; i < 20; ++i) {
+        pvs["T:IMAGE"].post(epics::Value(frame));
+        pvs["T:DOUBLE"].post(double(i));
+        CHECK(be_double(other.expect(wire::cmd::EVENT_ADD).payload.data()) == double(i));
+    }
+    for (int i = 0; i < 200 && pvs.server->stats().circuits_dropped == 0; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    CHECK(pvs.server->stats().circuits_dropped == 1);
+    CHECK(stuck.closed_by_server());
+    other.send(wire::cmd::READ_NOTIFY, DBR_DOUBLE, 1, d.sid, 3);
+    CHECK(be_double(other.expect(wire::cmd::READ_NOTIFY).payload.data()) == 19.0);
+}

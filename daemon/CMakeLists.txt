@@ -10,3 +10,8 @@ add_executable(alignd main.cpp)
 alignd_target_defaults(alignd)
 target_link_libraries(alignd PRIVATE alignd_daemon)
 install(TARGETS alignd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# alignd demo finds the example configurations in the source tree (a build) or where the package
+# installs them.
+target_compile_definitions(alignd_daemon PRIVATE
+  ALIGND_SOURCE_EXAMPLES="${PROJECT_SOURCE_DIR}/config/examples"
+  ALIGND_INSTALLED_EXAMPLES="${CMAKE_INSTALL_FULL_DATADIR}/alignd")

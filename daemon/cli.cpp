@@ -32,6 +32,7 @@ const std::vector<Subcommand>& subcommands() {
     static const std::vector<Subcommand> table{
         {"version", "print the version", cmd_version},
         {"demo", "run a full alignment on the embedded digital twin", cmd_demo},
+        {"run", "run the service in the foreground (as systemd does)", cmd_run},
         {"runs", "list the runs in the journal", cmd_runs},
         {"export", "write a run's samples as CSV and JSON", cmd_export},
         {"report", "rebuild a run's report.html from the journal", cmd_report},

@@ -1,0 +1,43 @@
+// A child process owned by one object: started with an environment and a log file, SIGTERM'd
+// (then SIGKILL'd) and reaped by the destructor. For `alignd demo` and the benchmark, which run
+// the twin and the daemon as separate processes like on a beamline.
+#pragma once
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace alignd::daemon {
+
+class ChildProcess {
+public:
+    ChildProcess(std::vector<std::string> argv, const std::map<std::string, std::string>& env,
+                 const std::string& log_path);
+    ~ChildProcess();
+    ChildProcess(const ChildProcess&) = delete;
+    ChildProcess& operator=(const ChildProcess&) = delete;
+
+    pid_t pid() const { return pid_; }
+    bool running();
+    // SIGTERM, wait up to `grace`, then SIGKILL; returns the exit status (128 + signal if killed).
+    int terminate(std::chrono::milliseconds grace = std::chrono::milliseconds(5000));
+    // Waits until the log holds `text` (true) or the child exits or the timeout passes (false).
+    bool wait_for_log(const std::string& text, std::chrono::milliseconds timeout);
+    std::string log() const;
+    const std::string& log_path() const { return log_path_; }
+
+private:
+    pid_t pid_ = -1;
+    int status_ = -1;
+    std::string log_path_;
+};
+
+// A loopback port free for TCP and UDP a moment ago.
+std::uint16_t free_loopback_port();
+// An executable next to this one (build tree: ../twin/<name> too), else on PATH.
+std::string sibling_executable(const std::string& name);
+
+}  // namespace alignd::daemon

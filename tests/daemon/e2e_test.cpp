@@ -1,0 +1,272 @@
+// End to end: alignd-twin and alignd as separate processes over loopback Channel Access, driven
+// by a CA client as an operator would.
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "daemon/journal/journal.h"
+#include "epics/client.h"
+#include "tests/support/net.h"
+#include "tests/support/subprocess.h"
+#include "twin/variant.h"
+
+using namespace std::chrono_literals;
+using alignd::test::Subprocess;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string read(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+// The twin and the daemon on free loopback ports, and an operator's CA client seeing both.
+class Beamline {
+public:
+    explicit Beamline(const std::string& variant = "kb4", const std::string& write_hosts = "")
+        : dir_(alignd::test::scratch_dir("e2e-" + variant)),
+          twin_port_(alignd::test::free_port()),
+          daemon_port_(alignd::test::free_port()),
+          config_(dir_ + "/" + variant + ".yaml") {
+        std::string text = read(alignd::test::source("config/examples/twin-" + variant + ".yaml"));
+        if (!write_hosts.empty()) {
+            const auto at = text.find("write_hosts: [localhost]");
+            REQUIRE(at != std::string::npos);
+            text.replace(at, 24, "write_hosts: [" + write_hosts + "]");
+        }
+        std::ofstream(config_) << text;
+        twin_ = std::make_unique<Subprocess>(
+            std::vector<std::string>{alignd::test::binary("twin/alignd-twin"), "--variant", variant, "--prefix", "TWIN:",
+                                     "--port", std::to_string(twin_port_), "--time-scale", "50", "--seed", "3"},
+            std::map<std::string, std::string>{{"EPICS_CAS_INTF_ADDR_LIST", "127.0.0.1"}}, dir_ + "/twin.log");
+        wait_log(*twin_, "alignd-twin ready");
+        start_daemon();
+        ctx_ = std::make_unique<alignd::epics::Context>(alignd::epics::Config()
+                                                            .with_addr_list(addr(twin_port_) + " " + addr(daemon_port_))
+                                                            .with_auto_addr_list(false));
+    }
+
+    void start_daemon() {
+        daemon_ = std::make_unique<Subprocess>(
+            std::vector<std::string>{alignd::test::binary("daemon/alignd"), "run", "--config", config_, "--data", dir_,
+                                     "--port", std::to_string(daemon_port_), "--macro", "P=TWIN:"},
+            std::map<std::string, std::string>{{"EPICS_CA_ADDR_LIST", addr(twin_port_)},
+                                               {"EPICS_CAS_INTF_ADDR_LIST", "127.0.0.1"},
+                                               {"EPICS_CAS_SERVER_PORT", std::to_string(daemon_port_)}},
+            dir_ + "/alignd-" + std::to_string(++daemon_starts_) + ".log");
+        wait_log(*daemon_, "serving");
+    }
+
+    static std::string addr(std::uint16_t p) { return "127.0.0.1:" + std::to_string(p); }
+    static void wait_log(Subprocess& p, const std::string& text) {
+        const auto deadline = Clock::now() + 60s;
+        while (p.log().find(text) == std::string::npos) {
+            INFO(p.log());
+            REQUIRE(p.running());
+            REQUIRE(Clock::now() < deadline);
+            std::this_thread::sleep_for(20ms);
+        }
+    }
+
+    alignd::epics::Channel& pv(const std::string& name) {
+        auto it = channels_.find(name);
+        if (it == channels_.end()) {
+            it = channels_.emplace(name, std::make_unique<alignd::epics::Channel>(*ctx_, name)).first;
+            it->second->wait_connected(20.0);
+        }
+        return *it->second;
+    }
+    std::string state() { return pv("TWIN:ALIGN:State").get<alignd::epics::EnumValue>().text; }
+    int evaluations() { return pv("TWIN:ALIGN:Evaluations").get<std::int32_t>(); }
+    std::string message() {
+        const auto v = pv("TWIN:ALIGN:LongMessage").get<std::vector<std::uint8_t>>();
+        return std::string(v.begin(), std::find(v.begin(), v.end(), 0));
+    }
+    void start() { pv("TWIN:ALIGN:Start").put_wait(std::int32_t{1}, 10.0); }
+
+    // Polls until pred() or the timeout; returns pred()'s last value.
+    template <class F>
+    bool wait_until(F pred, std::chrono::seconds timeout) {
+        const auto deadline = Clock::now() + timeout;
+        while (Clock::now() < deadline) {
+            if (pred()) return true;
+            REQUIRE(daemon_->running());
+            std::this_thread::sleep_for(50ms);
+        }
+        return pred();
+    }
+
+    Subprocess& daemon() { return *daemon_; }
+    const std::string& dir() const { return dir_; }
+    std::string journal() const { return dir_ + "/journal.sqlite"; }
+    void forget_channels() { channels_.clear(); }
+
+private:
+    std::string dir_;
+    std::uint16_t twin_port_, daemon_port_;
+    std::string config_;
+    int daemon_starts_ = 0;
+    std::unique_ptr<Subprocess> twin_, daemon_;
+    std::unique_ptr<alignd::epics::Context> ctx_;
+    std::map<std::string, std::unique_ptr<alignd::epics::Channel>> channels_;
+};
+
+}  // namespace
+
+TEST_CASE("A full kb4 alignment over CA ends within 5 % of the twin's known optimum (normalized gap)") {
+    Beamline bl("kb4");
+    const double start = bl.pv("TWIN:twin:Fitness_RBV").get<double>();
+    bl.start();
+    REQUIRE(bl.wait_until([&] { return bl.state() == "Converged" || bl.state() == "Stopped"; }, 600s));
+    INFO(bl.daemon().log());
+    CHECK(bl.state() == "Converged");
+    const double optimum = alignd::twin::make_variant("kb4").optimum_fitness;
+    const double final_fitness = bl.pv("TWIN:twin:Fitness_RBV").get<double>();
+    const double gap = (optimum - final_fitness) / (optimum - start);
+    INFO("start " << start << ", final " << final_fitness << ", optimum " << optimum);
+    CHECK(gap < 0.05);
+    // The report is written beside the journal.
+    CHECK(bl.wait_until([&] { return std::filesystem::exists(bl.dir() + "/runs/1/report.html"); }, 60s));
+    // A second run without restarting the daemon.
+    bl.start();
+    CHECK(bl.wait_until([&] { return bl.state() != "Converged"; }, 10s));
+    bl.pv("TWIN:ALIGN:Stop").put_wait(std::int32_t{1}, 5.0);
+    CHECK(bl.wait_until([&] { return bl.state() == "Stopped"; }, 10s));
+    CHECK(bl.pv("TWIN:ALIGN:Run").get<std::int32_t>() == 2);
+}
+
+TEST_CASE("Stop during a move halts every motor and reaches Stopped within one second") {
+    Beamline bl("kb4");
+    bl.start();
+    const std::vector<std::string> motors{"kbv_pitch", "kbv_trans", "kbh_pitch", "kbh_trans"};
+    auto any_moving = [&] {
+        for (const auto& m : motors)
+            if (bl.pv("TWIN:" + m + ".DMOV").get<std::int32_t>() == 0) return true;
+        return false;
+    };
+    REQUIRE(bl.wait_until([&] { return bl.evaluations() >= 2 && any_moving(); }, 120s));
+    // Start during a run is refused with a message.
+    bl.start();
+    CHECK(bl.wait_until([&] { return bl.message().find("Start refused") != std::string::npos; }, 5s));
+    const auto t0 = Clock::now();
+    bl.pv("TWIN:ALIGN:Stop").put_wait(std::int32_t{1}, 5.0);
+    while (Clock::now() - t0 < 1s && (bl.state() != "Stopped" || any_moving())) std::this_thread::sleep_for(10ms);
+    CHECK(bl.state() == "Stopped");
+    CHECK_FALSE(any_moving());
+    // Nothing recorded is lost: the journal holds the samples the daemon counted.
+    const int counted = bl.evaluations();
+    CHECK(bl.wait_until([&] { return alignd::daemon::Journal(bl.journal()).run(1).status == "stopped"; }, 10s));
+    CHECK(static_cast<int>(alignd::daemon::Journal(bl.journal()).samples(1).size()) == counted);
+}
+
+TEST_CASE("SIGKILL mid-run, then the restarted daemon resumes without losing a sample or repeating initial sampling") {
+    Beamline bl("kb4");
+    bl.start();
+    REQUIRE(bl.wait_until([&] { return bl.evaluations() >= 20; }, 300s));
+    bl.daemon().signal(SIGKILL);
+    bl.daemon().wait(10s);
+    std::size_t before = 0;
+    {
+        alignd::daemon::Journal j(bl.journal());
+        CHECK(j.intact());
+        before = j.samples(1).size();
+        REQUIRE(before >= 20);
+        REQUIRE(j.interrupted_run());
+    }
+    bl.forget_channels();
+    bl.start_daemon();
+    REQUIRE(bl.wait_until([&] { return bl.evaluations() >= static_cast<int>(before) + 4; }, 300s));
+    bl.pv("TWIN:ALIGN:Stop").put_wait(std::int32_t{1}, 5.0);
+    REQUIRE(bl.wait_until([&] { return bl.state() == "Stopped"; }, 10s));
+    CHECK_THAT(bl.daemon().log(), Catch::Contains("resumed"));
+    alignd::daemon::Journal j(bl.journal());
+    CHECK(j.runs().size() == 1);
+    const auto samples = j.samples(1);
+    REQUIRE(samples.size() >= before + 4);
+    int init = 0;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+        CHECK(samples[i].seq == static_cast<int>(i));
+        init += samples[i].phase == "init" ? 1 : 0;
+    }
+    CHECK(init == 16);  // the example's init points, measured once
+}
+
+TEST_CASE("A camera fault mid-run marks samples invalid without ending the run") {
+    Beamline bl("kb4");
+    bl.start();
+    REQUIRE(bl.wait_until([&] { return bl.evaluations() >= 4; }, 120s));
+    bl.pv("TWIN:twin:CameraFault").put_wait(std::int32_t{1}, 5.0);  // Empty frames
+    const int at_fault = bl.evaluations();
+    REQUIRE(bl.wait_until([&] { return bl.evaluations() >= at_fault + 3; }, 120s));
+    bl.pv("TWIN:twin:CameraFault").put_wait(std::int32_t{0}, 5.0);
+    const int after = bl.evaluations();
+    REQUIRE(bl.wait_until([&] { return bl.evaluations() >= after + 3; }, 120s));
+    const std::string s = bl.state();
+    CHECK((s == "Sampling" || s == "Optimizing" || s == "MovingToBest" || s == "Converged"));
+    alignd::daemon::Journal j(bl.journal());
+    int invalid = 0;
+    for (const auto& sample : j.samples(1))
+        if (!sample.valid) {
+            ++invalid;
+            CHECK_FALSE(sample.reason.empty());
+        }
+    CHECK(invalid >= 2);
+    CHECK(j.run(1).status == "running");
+}
+
+TEST_CASE("A PV disconnect holds the run in Fault and the run continues when the PV returns") {
+    Beamline bl("kb4");
+    bl.start();
+    REQUIRE(bl.wait_until([&] { return bl.evaluations() >= 3; }, 120s));
+    bl.pv("TWIN:twin:Disconnect").put_wait(std::string("kbh_trans.RBV"), 5.0);
+    REQUIRE(bl.wait_until([&] { return bl.state() == "Fault"; }, 60s));
+    CHECK_THAT(bl.message(), Catch::Contains("kbh_trans"));
+    const int during = bl.evaluations();
+    bl.pv("TWIN:twin:Reconnect").put_wait(std::string("all"), 5.0);
+    REQUIRE(bl.wait_until([&] { return bl.state() != "Fault" && bl.evaluations() >= during + 2; }, 120s));
+    CHECK((bl.state() == "Sampling" || bl.state() == "Optimizing"));
+}
+
+TEST_CASE("A write to Start from a host that the configuration does not allow is refused") {
+    Beamline bl("kb4", "control-room-7");
+    CHECK_FALSE(bl.pv("TWIN:ALIGN:Start").write_access());
+    CHECK_THROWS(bl.start());
+    std::this_thread::sleep_for(500ms);
+    CHECK(bl.state() == "Idle");
+    CHECK(bl.evaluations() == 0);
+}
+
+TEST_CASE("Every PV the generic panel names exists on a running daemon") {
+    Beamline bl("kb4");
+    const std::string bob = read(alignd::test::source("panels/alignd.bob"));
+    std::set<std::string> names;
+    for (std::size_t at = bob.find("$(P)"); at != std::string::npos; at = bob.find("$(P)", at + 1))
+        names.insert("TWIN:ALIGN:" + bob.substr(at + 4, bob.find('<', at) - at - 4));
+    REQUIRE(names.size() > 15);
+    for (const auto& n : names) {
+        INFO(n);
+        CHECK_NOTHROW(bl.pv(n));
+    }
+}
+
+TEST_CASE("SIGTERM stops the daemon cleanly: motors stopped, journal closed, exit status 0") {
+    Beamline bl("kb4");
+    bl.start();
+    REQUIRE(bl.wait_until([&] { return bl.evaluations() >= 2; }, 120s));
+    bl.daemon().signal(SIGTERM);
+    CHECK(bl.daemon().wait(20s) == 0);
+    alignd::daemon::Journal j(bl.journal());
+    CHECK(j.intact());
+    CHECK(j.run(1).status == "stopped");
+    CHECK_THAT(bl.daemon().log(), Catch::Contains("SIGTERM"));
+}

@@ -3,6 +3,7 @@
 #include <exception>
 #include <iostream>
 
+#include "daemon/cmd_check.h"
 #include "daemon/commands.h"
 #include "daemon/cmd_analyze.h"
 #include "epics/client.h"
@@ -31,6 +32,7 @@ void usage(std::ostream& os) {
 const std::vector<Subcommand>& subcommands() {
     static const std::vector<Subcommand> table{
         {"version", "print the version", cmd_version},
+        {"check", "validate a configuration, connect every PV it names and report", cmd_check},
         {"demo", "run a full alignment on the embedded digital twin", cmd_demo},
         {"run", "run the service in the foreground (as systemd does)", cmd_run},
         {"runs", "list the runs in the journal", cmd_runs},

@@ -38,7 +38,7 @@ ProblemSet load_problems(const std::vector<std::string>& paths,
         p->path = std::filesystem::absolute(f).string();
         p->name = std::filesystem::path(f).stem().string();
         p->text = ss.str();
-        p->beamline = config::load_text(p->text, f, options);
+        p->beamline = config::load_file(f, options);
         for (const auto& q : out)
             if (q->name == p->name)
                 throw Error("two configurations are named " + p->name + ": " + q->path + " and " + p->path);

@@ -2,6 +2,7 @@
 // by a CA client as an operator would.
 #include <catch2/catch.hpp>
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -46,20 +47,24 @@ public:
         }
         std::ofstream(config_) << text;
         twin_ = std::make_unique<Subprocess>(
-            std::vector<std::string>{alignd::test::binary("twin/alignd-twin"), "--variant", variant, "--prefix", "TWIN:",
-                                     "--port", std::to_string(twin_port_), "--time-scale", "50", "--seed", "3"},
-            std::map<std::string, std::string>{{"EPICS_CAS_INTF_ADDR_LIST", "127.0.0.1"}}, dir_ + "/twin.log");
+            std::vector<std::string>{alignd::test::binary("twin/alignd-twin"), "--variant", variant,
+                                     "--prefix", "TWIN:", "--port", std::to_string(twin_port_),
+                                     "--time-scale", "50", "--seed", "3"},
+            std::map<std::string, std::string>{{"EPICS_CAS_INTF_ADDR_LIST", "127.0.0.1"}},
+            dir_ + "/twin.log");
         wait_log(*twin_, "alignd-twin ready");
         start_daemon();
-        ctx_ = std::make_unique<alignd::epics::Context>(alignd::epics::Config()
-                                                            .with_addr_list(addr(twin_port_) + " " + addr(daemon_port_))
-                                                            .with_auto_addr_list(false));
+        ctx_ = std::make_unique<alignd::epics::Context>(
+            alignd::epics::Config()
+                .with_addr_list(addr(twin_port_) + " " + addr(daemon_port_))
+                .with_auto_addr_list(false));
     }
 
     void start_daemon() {
         daemon_ = std::make_unique<Subprocess>(
-            std::vector<std::string>{alignd::test::binary("daemon/alignd"), "run", "--config", config_, "--data", dir_,
-                                     "--port", std::to_string(daemon_port_), "--macro", "P=TWIN:"},
+            std::vector<std::string>{alignd::test::binary("daemon/alignd"), "run", "--config", config_,
+                                     "--data", dir_, "--port", std::to_string(daemon_port_), "--macro",
+                                     "P=TWIN:"},
             std::map<std::string, std::string>{{"EPICS_CA_ADDR_LIST", addr(twin_port_)},
                                                {"EPICS_CAS_INTF_ADDR_LIST", "127.0.0.1"},
                                                {"EPICS_CAS_SERVER_PORT", std::to_string(daemon_port_)}},
@@ -160,26 +165,32 @@ TEST_CASE("Stop during a move halts every motor and reaches Stopped within one s
     CHECK(bl.wait_until([&] { return bl.message().find("Start refused") != std::string::npos; }, 5s));
     const auto t0 = Clock::now();
     bl.pv("TWIN:ALIGN:Stop").put_wait(std::int32_t{1}, 5.0);
-    while (Clock::now() - t0 < 1s && (bl.state() != "Stopped" || any_moving())) std::this_thread::sleep_for(10ms);
+    while (Clock::now() - t0 < 1s && (bl.state() != "Stopped" || any_moving()))
+        std::this_thread::sleep_for(10ms);
     CHECK(bl.state() == "Stopped");
     CHECK_FALSE(any_moving());
     // Nothing recorded is lost: the journal holds the samples the daemon counted.
     const int counted = bl.evaluations();
-    CHECK(bl.wait_until([&] { return alignd::daemon::Journal(bl.journal()).run(1).status == "stopped"; }, 10s));
+    CHECK(
+        bl.wait_until([&] { return alignd::daemon::Journal(bl.journal()).run(1).status == "stopped"; }, 10s));
     CHECK(static_cast<int>(alignd::daemon::Journal(bl.journal()).samples(1).size()) == counted);
 }
 
-TEST_CASE("SIGKILL mid-run, then the restarted daemon resumes without losing a sample or repeating initial sampling") {
+TEST_CASE(
+    "SIGKILL mid-run, then the restarted daemon resumes without losing a sample or repeating initial "
+    "sampling") {
     Beamline bl("kb4");
     bl.start();
     REQUIRE(bl.wait_until([&] { return bl.evaluations() >= 20; }, 300s));
     bl.daemon().signal(SIGKILL);
     bl.daemon().wait(10s);
     std::size_t before = 0;
+    int init_before = 0;
     {
         alignd::daemon::Journal j(bl.journal());
         CHECK(j.intact());
         before = j.samples(1).size();
+        for (const auto& s : j.samples(1)) init_before += s.phase == "init" ? 1 : 0;
         REQUIRE(before >= 20);
         REQUIRE(j.interrupted_run());
     }
@@ -198,7 +209,8 @@ TEST_CASE("SIGKILL mid-run, then the restarted daemon resumes without losing a s
         CHECK(samples[i].seq == static_cast<int>(i));
         init += samples[i].phase == "init" ? 1 : 0;
     }
-    CHECK(init == 16);  // the example's init points, measured once
+    CHECK(init_before > 0);
+    CHECK(init == init_before);  // the initial design was measured once, not again after the restart
 }
 
 TEST_CASE("A camera fault mid-run marks samples invalid without ending the run") {

@@ -258,6 +258,10 @@ void Run::execute() {
             if (stop_) return std::nullopt;
             while (paused_ && !stop_) std::this_thread::sleep_for(std::chrono::milliseconds(50));
             if (stop_) return std::nullopt;
+            if (const std::string pv = inst.disconnected_pv(); !pv.empty()) {
+                if (!wait_fault(pv)) return std::nullopt;
+                continue;
+            }
             Sample s;
             s.run_id = run_id_;
             s.seq = evaluations_;
@@ -373,8 +377,18 @@ void Run::execute() {
         }
         while (paused_ && !stop_) std::this_thread::sleep_for(std::chrono::milliseconds(50));
         if (stop_) break;
+        if (const std::string pv = inst.disconnected_pv(); !pv.empty()) {
+            if (!wait_fault(pv)) break;
+            continue;
+        }
         const auto t0 = Clock::now();
-        L.agent->set_current_position(inst.positions());
+        try {
+            L.agent->set_current_position(inst.positions());
+        } catch (const Error& e) {
+            if (const std::string pv = inst.disconnected_pv(); !pv.empty() && wait_fault(pv)) continue;
+            if (stop_) break;
+            throw;
+        }
         const auto points = L.agent->ask(q);
         L.optimizer_s += std::chrono::duration<double>(Clock::now() - t0).count();
         const bool initial = L.agent->last_ask().initial_design;

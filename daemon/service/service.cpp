@@ -226,8 +226,13 @@ private:
                 if (running(state()))
                     return refuse("Start refused: a run is in progress (" + std::string(name(state())) + ")",
                                   c);
-                if (run_ && !run_->finished())
-                    return refuse("Start refused: the last run is still finishing", c);
+                if (run_ && !run_->finished()) {
+                    // The last run is writing its report; give it a moment rather than refusing.
+                    const auto deadline = Clock::now() + std::chrono::seconds(20);
+                    while (!run_->finished() && Clock::now() < deadline)
+                        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+                    if (!run_->finished()) return refuse("Start refused: the last run is still finishing", c);
+                }
                 return start_run(std::nullopt, c.origin);
             case Command::Kind::Stop:
                 if (!run_ || !running(state())) return refuse("Stop: no run in progress", c);

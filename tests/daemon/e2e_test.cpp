@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -39,13 +40,17 @@ public:
           twin_port_(alignd::test::free_port()),
           daemon_port_(alignd::test::free_port()),
           config_(dir_ + "/" + variant + ".yaml") {
-        std::string text = read(alignd::test::source("config/examples/twin-" + variant + ".yaml"));
+        // A copy of the example and its site file, so that a test may change what it allows.
+        std::filesystem::create_directories(dir_ + "/site");
+        std::filesystem::copy_file(alignd::test::source("config/examples/twin-" + variant + ".yaml"),
+                                   config_);
+        std::string common = read(alignd::test::source("config/examples/site/twin-common.yaml"));
         if (!write_hosts.empty()) {
-            const auto at = text.find("write_hosts: [localhost]");
+            const auto at = common.find("write_hosts: [localhost]");
             REQUIRE(at != std::string::npos);
-            text.replace(at, 24, "write_hosts: [" + write_hosts + "]");
+            common.replace(at, 24, "write_hosts: [" + write_hosts + "]");
         }
-        std::ofstream(config_) << text;
+        std::ofstream(dir_ + "/site/twin-common.yaml") << common;
         twin_ = std::make_unique<Subprocess>(
             std::vector<std::string>{alignd::test::binary("twin/alignd-twin"), "--variant", variant,
                                      "--prefix", "TWIN:", "--port", std::to_string(twin_port_),
@@ -128,7 +133,8 @@ private:
 
 }  // namespace
 
-TEST_CASE("A full kb4 alignment over CA ends within 5 % of the twin's known optimum (normalized gap)") {
+TEST_CASE("A full kb4 alignment over CA ends within 5 % of the twin's known optimum (normalized gap)",
+          "[.][e2e]") {
     Beamline bl("kb4");
     const double start = bl.pv("TWIN:twin:Fitness_RBV").get<double>();
     bl.start();
@@ -144,13 +150,13 @@ TEST_CASE("A full kb4 alignment over CA ends within 5 % of the twin's known opti
     CHECK(bl.wait_until([&] { return std::filesystem::exists(bl.dir() + "/runs/1/report.html"); }, 60s));
     // A second run without restarting the daemon.
     bl.start();
-    CHECK(bl.wait_until([&] { return bl.state() != "Converged"; }, 10s));
+    CHECK(bl.wait_until([&] { return bl.pv("TWIN:ALIGN:Run").get<std::int32_t>() == 2; }, 30s));
     bl.pv("TWIN:ALIGN:Stop").put_wait(std::int32_t{1}, 5.0);
     CHECK(bl.wait_until([&] { return bl.state() == "Stopped"; }, 10s));
-    CHECK(bl.pv("TWIN:ALIGN:Run").get<std::int32_t>() == 2);
+    CHECK(alignd::daemon::Journal(bl.journal()).runs().size() == 2);
 }
 
-TEST_CASE("Stop during a move halts every motor and reaches Stopped within one second") {
+TEST_CASE("Stop during a move halts every motor and reaches Stopped within one second", "[.][e2e]") {
     Beamline bl("kb4");
     bl.start();
     const std::vector<std::string> motors{"kbv_pitch", "kbv_trans", "kbh_pitch", "kbh_trans"};
@@ -176,9 +182,7 @@ TEST_CASE("Stop during a move halts every motor and reaches Stopped within one s
     CHECK(static_cast<int>(alignd::daemon::Journal(bl.journal()).samples(1).size()) == counted);
 }
 
-TEST_CASE(
-    "SIGKILL mid-run, then the restarted daemon resumes without losing a sample or repeating initial "
-    "sampling") {
+TEST_CASE("After SIGKILL mid-run the restarted daemon resumes without losing a sample", "[.][e2e]") {
     Beamline bl("kb4");
     bl.start();
     REQUIRE(bl.wait_until([&] { return bl.evaluations() >= 20; }, 300s));
@@ -213,7 +217,7 @@ TEST_CASE(
     CHECK(init == init_before);  // the initial design was measured once, not again after the restart
 }
 
-TEST_CASE("A camera fault mid-run marks samples invalid without ending the run") {
+TEST_CASE("A camera fault mid-run marks samples invalid without ending the run", "[.][e2e]") {
     Beamline bl("kb4");
     bl.start();
     REQUIRE(bl.wait_until([&] { return bl.evaluations() >= 4; }, 120s));
@@ -236,7 +240,7 @@ TEST_CASE("A camera fault mid-run marks samples invalid without ending the run")
     CHECK(j.run(1).status == "running");
 }
 
-TEST_CASE("A PV disconnect holds the run in Fault and the run continues when the PV returns") {
+TEST_CASE("A PV disconnect holds the run in Fault and the run continues when the PV returns", "[.][e2e]") {
     Beamline bl("kb4");
     bl.start();
     REQUIRE(bl.wait_until([&] { return bl.evaluations() >= 3; }, 120s));
@@ -249,7 +253,7 @@ TEST_CASE("A PV disconnect holds the run in Fault and the run continues when the
     CHECK((bl.state() == "Sampling" || bl.state() == "Optimizing"));
 }
 
-TEST_CASE("A write to Start from a host that the configuration does not allow is refused") {
+TEST_CASE("A write to Start from a host that the configuration does not allow is refused", "[.][e2e]") {
     Beamline bl("kb4", "control-room-7");
     CHECK_FALSE(bl.pv("TWIN:ALIGN:Start").write_access());
     CHECK_THROWS(bl.start());
@@ -258,7 +262,7 @@ TEST_CASE("A write to Start from a host that the configuration does not allow is
     CHECK(bl.evaluations() == 0);
 }
 
-TEST_CASE("Every PV the generic panel names exists on a running daemon") {
+TEST_CASE("Every PV the generic panel names exists on a running daemon", "[.][e2e]") {
     Beamline bl("kb4");
     const std::string bob = read(alignd::test::source("panels/alignd.bob"));
     std::set<std::string> names;
@@ -271,7 +275,7 @@ TEST_CASE("Every PV the generic panel names exists on a running daemon") {
     }
 }
 
-TEST_CASE("SIGTERM stops the daemon cleanly: motors stopped, journal closed, exit status 0") {
+TEST_CASE("SIGTERM stops the daemon cleanly with motors stopped and the journal closed", "[.][e2e]") {
     Beamline bl("kb4");
     bl.start();
     REQUIRE(bl.wait_until([&] { return bl.evaluations() >= 2; }, 120s));

@@ -1,3 +1,19 @@
-# End-to-end daemon tests run the twin and the daemon as separate processes; under the sanitizers a
-# full alignment takes far too long, so they run in the Release pass only.
-set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${CMAKE_CURRENT_LIST_DIR}/label_e2e.cmake")
+# End-to-end daemon tests (tests/daemon/e2e_test.cpp, hidden from Catch2 discovery by [.]): the
+# twin and the daemon run as separate processes over loopback CA. Each is one CTest entry here,
+# labelled no-sanitizer: under ASan a full alignment takes many minutes.
+set(daemon_e2e_tests
+  "A full kb4 alignment over CA ends within 5 % of the twin's known optimum (normalized gap)"
+  "Stop during a move halts every motor and reaches Stopped within one second"
+  "After SIGKILL mid-run the restarted daemon resumes without losing a sample"
+  "A camera fault mid-run marks samples invalid without ending the run"
+  "A PV disconnect holds the run in Fault and the run continues when the PV returns"
+  "A write to Start from a host that the configuration does not allow is refused"
+  "Every PV the generic panel names exists on a running daemon"
+  "SIGTERM stops the daemon cleanly with motors stopped and the journal closed"
+)
+foreach(name ${daemon_e2e_tests})
+  add_test(NAME "daemon: ${name}" COMMAND test_daemon "${name}")
+  set_tests_properties("daemon: ${name}" PROPERTIES
+    ENVIRONMENT "EPICS_CA_AUTO_ADDR_LIST=NO;EPICS_CA_ADDR_LIST=127.0.0.1;ALIGND_TEST=1"
+    LABELS "no-sanitizer;e2e" TIMEOUT 600 RUN_SERIAL ON)
+endforeach()

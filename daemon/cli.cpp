@@ -38,6 +38,7 @@ const std::vector<Subcommand>& subcommands() {
         {"runs", "list the runs in the journal", cmd_runs},
         {"export", "write a run's samples as CSV and JSON", cmd_export},
         {"report", "rebuild a run's report.html from the journal", cmd_report},
+        {"panel", "generate a Phoebus panel for a beamline config", cmd_panel},
         {"analyze", "analyse a saved beam image (PNG, TIFF, .npy); prints one JSON object", cmd_analyze},
     };
     return table;

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -107,4 +108,20 @@ TEST_CASE("A generated panel has a row per DOF and objective, each naming a PV t
     CHECK_THAT(text, Catch::Contains("$(P)kbh_trans:Best"));
     CHECK_THAT(text, Catch::Contains("<P>TWIN:ALIGN:</P>"));
     CHECK_THAT(text, Catch::Contains("KB &lt;mirrors&gt; &amp; co"));
+}
+
+TEST_CASE("alignd panel writes a panel for the twin's kb4 example with its DOFs by name") {
+    const auto dir = alignd::test::scratch_dir("panel-cmd");
+    alignd::test::Subprocess cmd(
+        {alignd::test::binary("daemon/alignd"), "panel",
+         alignd::test::source("config/examples/twin-kb4.yaml"), "--out", dir + "/kb4.bob"},
+        {}, dir + "/out.log");
+    REQUIRE(cmd.wait(std::chrono::seconds(30)) == 0);
+    const std::string text = read(dir + "/kb4.bob");
+    PvLayout l;
+    l.dofs = {"kbv_pitch", "kbv_trans", "kbh_pitch", "kbh_trans"};
+    l.objectives = {"flux", "sigma_x", "sigma_y"};
+    CHECK(check_panel(text, l) == 17 + 4 * 2 + 3);
+    CHECK_THAT(text, Catch::Contains("<P>TWIN:ALIGN:</P>"));
+    CHECK_THAT(text, Catch::Contains("<CAM>TWIN:image1:</CAM>"));
 }

@@ -20,23 +20,13 @@
 #include "epics/client.h"
 #include "twin/variant.h"
 
-#ifndef ALIGND_SOURCE_EXAMPLES
-#define ALIGND_SOURCE_EXAMPLES ""
-#endif
-#ifndef ALIGND_INSTALLED_EXAMPLES
-#define ALIGND_INSTALLED_EXAMPLES "/usr/share/alignd"
-#endif
-
 namespace alignd::daemon {
 namespace {
 
 std::string example_config(const std::string& variant) {
-    const std::string file = "twin-" + variant + ".yaml";
-    for (const std::string& dir :
-         {std::string(ALIGND_SOURCE_EXAMPLES), std::string(ALIGND_INSTALLED_EXAMPLES)})
-        if (!dir.empty() && std::filesystem::exists(dir + "/" + file)) return dir + "/" + file;
-    throw Error("cannot find the example configuration " + file +
-                " (looked in " ALIGND_SOURCE_EXAMPLES " and " ALIGND_INSTALLED_EXAMPLES ")");
+    const std::string path = examples_dir() + "/twin-" + variant + ".yaml";
+    if (!std::filesystem::exists(path)) throw Error("no example configuration " + path);
+    return path;
 }
 
 std::string num(double v, int precision = 4) {

@@ -125,6 +125,20 @@ std::uint16_t free_loopback_port() {
     throw Error("no free loopback port");
 }
 
+#ifndef ALIGND_SOURCE_EXAMPLES
+#define ALIGND_SOURCE_EXAMPLES ""
+#endif
+#ifndef ALIGND_INSTALLED_EXAMPLES
+#define ALIGND_INSTALLED_EXAMPLES "/usr/share/alignd"
+#endif
+
+std::string examples_dir() {
+    for (const char* dir : {ALIGND_SOURCE_EXAMPLES, ALIGND_INSTALLED_EXAMPLES})
+        if (*dir && std::filesystem::exists(std::string(dir) + "/twin-kb4.yaml")) return dir;
+    throw Error("cannot find the example configurations (looked in " ALIGND_SOURCE_EXAMPLES
+                " and " ALIGND_INSTALLED_EXAMPLES ")");
+}
+
 std::string sibling_executable(const std::string& name) {
     std::error_code ec;
     const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);

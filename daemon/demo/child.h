@@ -37,6 +37,9 @@ private:
 
 // A loopback port free for TCP and UDP a moment ago.
 std::uint16_t free_loopback_port();
+// The folder of the example configurations: the source tree's config/examples in a build, else
+// where the package installs them (/usr/share/alignd).
+std::string examples_dir();
 // An executable next to this one (build tree: ../twin/<name> too), else on PATH.
 std::string sibling_executable(const std::string& name);
 

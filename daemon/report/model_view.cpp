@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "core/classifier/dirichlet_classifier.h"
 #include "core/gp/gp.h"
 #include "core/gp/normalize.h"
 #include "daemon/report/report.h"
@@ -56,6 +57,45 @@ ModelView model_view(const RunInfo& run, const std::vector<Sample>& samples) {
             return view.importance[static_cast<std::size_t>(a)] >
                    view.importance[static_cast<std::size_t>(b)];
         });
+
+        // Validity map on the two most important DOFs: the project's Dirichlet classifier on every
+        // sample's label, the other DOFs at the best point.
+        if (d >= 2) {
+            std::vector<const Sample*> all;
+            for (const auto& s : samples) {
+                bool finite = static_cast<int>(s.readbacks.size()) == d;
+                for (double v : s.readbacks) finite = finite && std::isfinite(v);
+                if (finite && s.phase != "best") all.push_back(&s);
+            }
+            Eigen::MatrixXd XA(static_cast<Eigen::Index>(all.size()), d);
+            std::vector<int> labels;
+            for (std::size_t i = 0; i < all.size(); ++i) {
+                for (int j = 0; j < d; ++j)
+                    XA(static_cast<Eigen::Index>(i), j) = all[i]->readbacks[static_cast<std::size_t>(j)];
+                labels.push_back(all[i]->valid ? 1 : 0);
+            }
+            classifier::DirichletClassifier validity(d);
+            validity.train(norm.to_unit(XA), labels);
+            const int a = order[0], b2 = order[1];
+            constexpr int g = 32;
+            const Eigen::RowVectorXd at = norm.to_unit(Eigen::VectorXd(X.row(best).transpose())).transpose();
+            Eigen::MatrixXd U = at.replicate(g * g, 1);
+            for (int r = 0; r < g; ++r)
+                for (int c = 0; c < g; ++c) {
+                    U(r * g + c, a) = (c + 0.5) / g;
+                    U(r * g + c, b2) = (r + 0.5) / g;
+                }
+            const Eigen::VectorXd p = validity.probability_valid(U);
+            view.validity = {lower[a],
+                             upper[a],
+                             lower[b2],
+                             upper[b2],
+                             g,
+                             g,
+                             std::vector<double>(p.data(), p.data() + p.size())};
+            view.map_a = a;
+            view.map_b = b2;
+        }
 
         // Slices through the best sample, 81 points across each DOF's search range.
         const Eigen::RowVectorXd through = norm.to_unit(Eigen::VectorXd(X.row(best).transpose())).transpose();

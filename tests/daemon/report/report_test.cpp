@@ -145,6 +145,10 @@ TEST_CASE("The report's model peaks where the samples do and is most certain nea
     CHECK(s0.x[static_cast<std::size_t>(peak)] == Approx(0.45).margin(0.15));
     REQUIRE(view.importance.size() == 2);
     CHECK(view.importance[1] > view.importance[0]);  // b is the sharper direction
+    REQUIRE(view.map_a);
+    CHECK(*view.map_a == 1);
+    CHECK(view.validity.values.size() == static_cast<std::size_t>(view.validity.nx * view.validity.ny));
+    for (double p : view.validity.values) CHECK((p >= 0 && p <= 1));
 }
 
 TEST_CASE("alignd report rebuilds report.html beside the journal from the journal alone") {

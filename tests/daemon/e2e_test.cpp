@@ -35,13 +35,16 @@ std::string read(const std::string& path) {
 // The twin and the daemon on free loopback ports, and an operator's CA client seeing both.
 class Beamline {
 public:
-    explicit Beamline(const std::string& variant = "kb4", const std::string& write_hosts = "")
+    explicit Beamline(const std::string& variant = "kb4", const std::string& write_hosts = "",
+                      bool folder = false)
         : dir_(alignd::test::scratch_dir("e2e-" + variant)),
           twin_port_(alignd::test::free_port()),
           daemon_port_(alignd::test::free_port()),
-          config_(dir_ + "/" + variant + ".yaml") {
+          config_(folder ? dir_ + "/configs/" + variant + ".yaml" : dir_ + "/" + variant + ".yaml"),
+          config_arg_(folder ? dir_ + "/configs" : config_) {
         // A copy of the example and its site file, so that a test may change what it allows.
-        std::filesystem::create_directories(dir_ + "/site");
+        const std::string cdir = std::filesystem::path(config_).parent_path().string();
+        std::filesystem::create_directories(cdir + "/site");
         std::filesystem::copy_file(alignd::test::source("config/examples/twin-" + variant + ".yaml"),
                                    config_);
         std::string common = read(alignd::test::source("config/examples/site/twin-common.yaml"));
@@ -50,7 +53,7 @@ public:
             REQUIRE(at != std::string::npos);
             common.replace(at, 24, "write_hosts: [" + write_hosts + "]");
         }
-        std::ofstream(dir_ + "/site/twin-common.yaml") << common;
+        std::ofstream(cdir + "/site/twin-common.yaml") << common;
         twin_ = std::make_unique<Subprocess>(
             std::vector<std::string>{alignd::test::binary("twin/alignd-twin"), "--variant", variant,
                                      "--prefix", "TWIN:", "--port", std::to_string(twin_port_),
@@ -67,7 +70,7 @@ public:
 
     void start_daemon() {
         daemon_ = std::make_unique<Subprocess>(
-            std::vector<std::string>{alignd::test::binary("daemon/alignd"), "run", "--config", config_,
+            std::vector<std::string>{alignd::test::binary("daemon/alignd"), "run", "--config", config_arg_,
                                      "--data", dir_, "--port", std::to_string(daemon_port_), "--macro",
                                      "P=TWIN:"},
             std::map<std::string, std::string>{{"EPICS_CA_ADDR_LIST", addr(twin_port_)},
@@ -117,6 +120,7 @@ public:
     }
 
     Subprocess& daemon() { return *daemon_; }
+    const std::string& config() const { return config_; }
     const std::string& dir() const { return dir_; }
     std::string journal() const { return dir_ + "/journal.sqlite"; }
     void forget_channels() { channels_.clear(); }
@@ -124,7 +128,7 @@ public:
 private:
     std::string dir_;
     std::uint16_t twin_port_, daemon_port_;
-    std::string config_;
+    std::string config_, config_arg_;
     int daemon_starts_ = 0;
     std::unique_ptr<Subprocess> twin_, daemon_;
     std::unique_ptr<alignd::epics::Context> ctx_;
@@ -285,4 +289,33 @@ TEST_CASE("SIGTERM stops the daemon cleanly with motors stopped and the journal 
     CHECK(j.intact());
     CHECK(j.run(1).status == "stopped");
     CHECK_THAT(bl.daemon().log(), Catch::Contains("SIGTERM"));
+}
+
+TEST_CASE(
+    "Several configurations are served as the Config enum and SIGHUP reloads them only when all are valid",
+    "[.][e2e]") {
+    Beamline bl("kb4", "", true);
+    const std::string folder = std::filesystem::path(bl.config()).parent_path().string();
+    bl.daemon().signal(SIGTERM);
+    bl.daemon().wait(20s);
+    std::filesystem::copy_file(bl.config(), folder + "/kb4-again.yaml");
+    bl.forget_channels();
+    bl.start_daemon();
+    auto& config = bl.pv("TWIN:ALIGN:Config");
+    CHECK(config.control().enum_strings == std::vector<std::string>{"kb4-again", "kb4"});
+    config.put_wait(std::int32_t{1}, 5.0);
+    CHECK(
+        bl.wait_until([&] { return bl.pv("TWIN:ALIGN:ConfigName").get<std::string>() == "kb4"; }, 10s));
+    // A bad file: the reload is refused, the old set stays and Message says why.
+    std::ofstream(folder + "/broken.yaml") << "beamline: [unclosed\n";
+    bl.daemon().signal(SIGHUP);
+    CHECK(bl.wait_until([&] { return bl.message().find("reload refused") != std::string::npos; }, 10s));
+    CHECK_THAT(bl.message(), Catch::Contains("broken.yaml"));
+    CHECK(config.control().enum_strings.size() == 2);
+    std::filesystem::remove(folder + "/broken.yaml");
+    std::filesystem::copy_file(bl.config(), folder + "/kb4-third.yaml");
+    bl.daemon().signal(SIGHUP);
+    CHECK(bl.wait_until([&] { return bl.message().find("reloaded 3") != std::string::npos; }, 10s));
+    CHECK(config.control().enum_strings.size() == 3);
+    CHECK(bl.pv("TWIN:ALIGN:ConfigName").get<std::string>() == "kb4");  // the selection survives
 }

@@ -10,6 +10,7 @@ set(daemon_e2e_tests
   "A write to Start from a host that the configuration does not allow is refused"
   "Every PV the generic panel names exists on a running daemon"
   "SIGTERM stops the daemon cleanly with motors stopped and the journal closed"
+  "Several configurations are served as the Config enum and SIGHUP reloads them only when all are valid"
 )
 foreach(name ${daemon_e2e_tests})
   add_test(NAME "daemon: ${name}" COMMAND test_daemon "${name}")

@@ -77,52 +77,58 @@ int cmd_demo(const std::vector<std::string>& argv) {
         env_with({{"EPICS_CA_ADDR_LIST", twin_addr}, {"EPICS_CAS_SERVER_PORT", std::to_string(daemon_port)}}),
         (data / "alignd.log").string());
 
-    // The operator's side: a CA client that sees both servers.
-    epics::Context ca(
-        epics::Config::from_env().with_addr_list(twin_addr + " " + daemon_addr).with_auto_addr_list(false));
-    const std::string P = "TWIN:ALIGN:";
-    epics::Channel start(ca, P + "Start"), state(ca, P + "State"), evals(ca, P + "Evaluations"),
-        best(ca, P + "BestFitness"), message(ca, P + "LongMessage"), run_pv(ca, P + "Run"),
-        truth(ca, "TWIN:twin:Fitness_RBV");
-    try {
-        state.wait_connected(30.0);
-        truth.wait_connected(10.0);
-        start.wait_connected(10.0);
-    } catch (const Error& e) {
-        throw Error(std::string(e.what()) + "\n--- alignd log ---\n" + daemon_proc.log());
-    }
-    const double start_fitness = truth.get<double>();
-    std::cout << "  start: log power density " << num(start_fitness, 6) << " (power density "
-              << num(std::exp(start_fitness)) << "); twin optimum " << num(v.optimum_fitness, 6) << "\n";
-
-    const auto t0 = std::chrono::steady_clock::now();
-    std::cout << "caput " << P << "Start 1\n";
-    start.put_wait(std::int32_t{1}, 10.0);
-
-    std::string last_state;
+    std::string last_state, final_message;
     int last_evals = -1;
-    bool seen_running = false;
-    for (;;) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(250));
-        const std::string s = state.get<epics::EnumValue>().text;
-        const int n = evals.get<std::int32_t>();
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        if (s != last_state || (n != last_evals && n % 8 == 0)) {
-            std::cout << "  [" << num(elapsed, 3) << " s] " << s << ", " << n << " evaluations, best fitness "
-                      << num(best.get<double>(), 5) << "\n";
-            last_state = s;
-            last_evals = n;
+    double start_fitness = NAN, final_fitness = NAN, wall = NAN;
+    std::int64_t run = 0;
+    {
+        // The operator's side: a CA client that sees both servers.
+        epics::Context ca(epics::Config::from_env()
+                              .with_addr_list(twin_addr + " " + daemon_addr)
+                              .with_auto_addr_list(false));
+        const std::string P = "TWIN:ALIGN:";
+        epics::Channel start(ca, P + "Start"), state(ca, P + "State"), evals(ca, P + "Evaluations"),
+            best(ca, P + "BestFitness"), message(ca, P + "LongMessage"), run_pv(ca, P + "Run"),
+            truth(ca, "TWIN:twin:Fitness_RBV");
+        try {
+            state.wait_connected(30.0);
+            truth.wait_connected(10.0);
+            start.wait_connected(10.0);
+        } catch (const Error& e) {
+            throw Error(std::string(e.what()) + "\n--- alignd log ---\n" + daemon_proc.log());
         }
-        if (s != "Idle" && s != "Converged" && s != "Stopped") seen_running = true;
-        if (seen_running && (s == "Converged" || s == "Stopped")) break;
-        if (!daemon_proc.running()) throw Error("the daemon exited; its log: " + daemon_proc.log());
-        if (elapsed > timeout) throw Error("the run did not finish within " + num(timeout) + " s");
-    }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double final_fitness = truth.get<double>();
-    const std::int64_t run = run_pv.get<std::int32_t>();
-    std::vector<std::uint8_t> msg = message.get<std::vector<std::uint8_t>>();
-    const std::string final_message(msg.begin(), std::find(msg.begin(), msg.end(), 0));
+        start_fitness = truth.get<double>();
+        std::cout << "  start: log power density " << num(start_fitness, 6) << " (power density "
+                  << num(std::exp(start_fitness)) << "); twin optimum " << num(v.optimum_fitness, 6) << "\n";
+
+        const auto t0 = std::chrono::steady_clock::now();
+        std::cout << "caput " << P << "Start 1\n";
+        start.put_wait(std::int32_t{1}, 10.0);
+
+        bool seen_running = false;
+        for (;;) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(250));
+            const std::string s = state.get<epics::EnumValue>().text;
+            const int n = evals.get<std::int32_t>();
+            const double elapsed =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            if (s != last_state || (n != last_evals && n % 8 == 0)) {
+                std::cout << "  [" << num(elapsed, 3) << " s] " << s << ", " << n
+                          << " evaluations, best fitness " << num(best.get<double>(), 5) << "\n";
+                last_state = s;
+                last_evals = n;
+            }
+            if (s != "Idle" && s != "Converged" && s != "Stopped") seen_running = true;
+            if (seen_running && (s == "Converged" || s == "Stopped")) break;
+            if (!daemon_proc.running()) throw Error("the daemon exited; its log: " + daemon_proc.log());
+            if (elapsed > timeout) throw Error("the run did not finish within " + num(timeout) + " s");
+        }
+        wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        final_fitness = truth.get<double>();
+        run = run_pv.get<std::int32_t>();
+        std::vector<std::uint8_t> msg = message.get<std::vector<std::uint8_t>>();
+        final_message.assign(msg.begin(), std::find(msg.begin(), msg.end(), 0));
+    }  // the operator's channels close before the servers go away
     daemon_proc.terminate();
     twin_proc.terminate();
 

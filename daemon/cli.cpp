@@ -36,10 +36,12 @@ const std::vector<Subcommand>& subcommands() {
         {"check", "validate a configuration, connect every PV it names and report", cmd_check},
         {"ask-tell", "serve the agent over JSON lines on stdin/stdout, without EPICS", cmd_ask_tell},
         {"demo", "run a full alignment on the embedded digital twin", cmd_demo},
-        {"analyze", "analyse a saved beam image (PNG, TIFF, .npy); prints one JSON object", cmd_analyze},
+        {"run", "run the service in the foreground (as systemd does)", cmd_run},
         {"runs", "list the runs in the journal", cmd_runs},
         {"export", "write a run's samples as CSV and JSON", cmd_export},
         {"report", "rebuild a run's report.html from the journal", cmd_report},
+        {"panel", "generate a Phoebus panel for a beamline config", cmd_panel},
+        {"analyze", "analyse a saved beam image (PNG, TIFF, .npy); prints one JSON object", cmd_analyze},
     };
     return table;
 }

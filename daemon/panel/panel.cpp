@@ -1,33 +1,15 @@
 #include "daemon/panel/panel.h"
 
+#include "daemon/report/svg.h"
+
 #include <algorithm>
 #include <sstream>
 
 namespace alignd::daemon {
 namespace {
 
-std::string xml(const std::string& s) {
-    std::string out;
-    for (char c : s) {
-        switch (c) {
-            case '<':
-                out += "&lt;";
-                break;
-            case '>':
-                out += "&gt;";
-                break;
-            case '&':
-                out += "&amp;";
-                break;
-            case '"':
-                out += "&quot;";
-                break;
-            default:
-                out += c;
-        }
-    }
-    return out;
-}
+// Display Builder files are XML: the same escaping as the report's SVG.
+std::string xml(const std::string& s) { return svg::escape(s); }
 
 // The daemon's PV `rel` (relative to the prefix), as the panel names it.
 std::string pv(const std::string& rel) {

@@ -75,7 +75,7 @@ TEST_CASE("Centered L2 discrepancy equals scipy's qmc.discrepancy(method='CD')")
     }
 }
 
-TEST_CASE("Scrambled Sobol is seeded, stays in [0,1) and keeps one point per dyadic interval") {
+TEST_CASE("Scrambled Sobol is seeded, stays in the half-open unit cube and keeps one point per dyadic interval") {
     const Eigen::MatrixXd a = sobol(64, 5, 7), b = sobol(64, 5, 7), c = sobol(64, 5, 8);
     CHECK(a == b);
     CHECK(a != c);
@@ -116,7 +116,7 @@ TEST_CASE("Latin hypercube puts exactly one point in each stratum of every dimen
     CHECK(p != latin_hypercube(50, 4, 12));
 }
 
-TEST_CASE("Uniform points are seeded and lie in [0,1)") {
+TEST_CASE("Uniform points are seeded and lie in the half-open unit cube") {
     const Eigen::MatrixXd p = uniform(1000, 3, 5);
     CHECK(p == uniform(1000, 3, 5));
     CHECK(p.minCoeff() >= 0.0);

@@ -152,6 +152,8 @@ struct Agent::Impl {
     stop::RunState run;
     double tr_length = 0.4;
     AskReport report;
+    RefitReport refit_report;
+    std::vector<ModelHyperparameters> refit_pending;  // filled by train() during one tell
 
     Impl(Problem p, AgentOptions o, std::vector<double> x0)
         : problem(std::move(p)),
@@ -266,12 +268,32 @@ struct Agent::Impl {
             gp::FitOptions fo;
             fo.random_restarts = opt.fit_restarts;
             fo.seed = opt.seed * 7919u + static_cast<std::uint64_t>(tells);
-            model->fit(fo);
+            const gp::FitReport fr = model->fit(fo);
+            refit_pending.push_back(describe(*model, "", fr.objective, fr.log_marginal_likelihood));
         }
+    }
+
+    static ModelHyperparameters describe(const gp::GaussianProcess& g, std::string name, double objective,
+                                         double lml) {
+        ModelHyperparameters m;
+        m.model = std::move(name);
+        m.names = g.hyperparameter_names();
+        const Eigen::VectorXd theta = g.hyperparameters();
+        m.values.assign(theta.data(), theta.data() + theta.size());
+        m.objective = objective;
+        m.log_marginal_likelihood = lml;
+        m.observations = g.num_observations();
+        return m;
+    }
+
+    // Names the GPs train() just refit and, when any was, publishes them as the latest refit.
+    void name_pending(std::size_t from, const std::string& name) {
+        for (std::size_t i = from; i < refit_pending.size(); ++i) refit_pending[i].model = name;
     }
 
     void update_models() {
         const bool refit = opt.refit_every <= 1 || (tells % opt.refit_every) == 0;
+        refit_pending.clear();
         // Every output's GP sees the valid observations where that output is finite.
         auto collect = [&](auto value_of) {
             std::pair<std::vector<Eigen::RowVectorXd>, std::vector<double>> d;
@@ -297,17 +319,22 @@ struct Agent::Impl {
             fitness_gps.resize(fit_objs.size());
             for (std::size_t k = 0; k < fit_objs.size(); ++k) {
                 auto [xs, ys] = collect(output(fit_objs[k]));
+                const std::size_t from = refit_pending.size();
                 train(fitness_gps[k], xs, ys, refit);
+                name_pending(from, problem.objectives[fit_objs[k]].name);
             }
         } else {
             fitness_gps.resize(1);
             auto [xs, ys] = collect([](const HistoryEntry& h) { return h.fitness; });
             train(fitness_gps[0], xs, ys, refit);
+            name_pending(0, "fitness");
         }
         constraint_gps.resize(con_objs.size());
         for (std::size_t k = 0; k < con_objs.size(); ++k) {
             auto [xs, ys] = collect(output(con_objs[k]));
+            const std::size_t from = refit_pending.size();
             train(constraint_gps[k], xs, ys, refit);
+            name_pending(from, problem.objectives[con_objs[k]].name);
         }
         models_ready =
             std::all_of(fitness_gps.begin(), fitness_gps.end(), [](const GPPtr& g) { return bool(g); });
@@ -331,7 +358,21 @@ struct Agent::Impl {
                     classifier = std::make_unique<classifier::DirichletClassifier>(da, co);
                 }
                 classifier->train(X, labels);
+                // The classifier refits its class GPs at every train(); report them with the rest.
+                for (int c = 0; c < classifier->num_classes(); ++c) {
+                    const gp::GaussianProcess& g = classifier->class_model(c);
+                    refit_pending.push_back(describe(g, "validity/class" + std::to_string(c), g.objective(),
+                                                     g.log_marginal_likelihood()));
+                }
             }
+        }
+        if (!refit_pending.empty()) {
+            ++refit_report.count;
+            refit_report.tell = tells;
+            refit_report.observations = static_cast<int>(history.size());
+            refit_report.batch = history.empty() ? -1 : history.back().batch;
+            refit_report.models = std::move(refit_pending);
+            refit_pending.clear();
         }
     }
 
@@ -647,6 +688,10 @@ const Problem& Agent::problem() const {
 const AgentOptions& Agent::options() const {
     return impl_->opt;
 }
+const RefitReport& Agent::last_refit() const {
+    return impl_->refit_report;
+}
+
 const AskReport& Agent::last_ask() const {
     return impl_->report;
 }

@@ -148,6 +148,25 @@ struct AskReport {
     std::string note;                   // why (the error's message) when fallback
 };
 
+// One GP's hyperparameters after a refit (log marginal likelihood fit, GPML Eq. 5.8).
+struct ModelHyperparameters {
+    std::string model;               // objective name, "fitness" (single output), "validity/class<c>"
+    std::vector<std::string> names;  // GaussianProcess::hyperparameter_names()
+    std::vector<double> values;      // the same order
+    double objective = 0.0;          // penalized objective at the fit, log p(y|theta) + log p(theta)
+    double log_marginal_likelihood = 0.0;
+    int observations = 0;  // points the GP was fitted on
+};
+
+// The models after the last tell() that refit any hyperparameters.
+struct RefitReport {
+    int count = 0;         // refits so far; 0: none yet. Changes exactly when a new refit happened
+    int tell = 0;          // 1-based tell() that refit
+    int batch = -1;        // the last batch index of that tell
+    int observations = 0;  // observations recorded when it refit (valid or not)
+    std::vector<ModelHyperparameters> models;  // only the GPs refit by that tell
+};
+
 class Agent {
 public:
     // Throws InvalidInput when the problem or options are inconsistent (names, bounds, sizes).
@@ -165,6 +184,8 @@ public:
     std::vector<std::vector<double>> ask(int q);
     std::vector<NamedPoint> ask_named(int q);
     const AskReport& last_ask() const;
+    // Hyperparameters of the models refit by the latest refitting tell() (count 0 before any).
+    const RefitReport& last_refit() const;
 
     // Adds observations (one batch), refits the models as AgentOptions::refit_every says and
     // moves the current position to the last readback. Throws InvalidInput for a wrong size, a

@@ -354,3 +354,56 @@ TEST_CASE("Refitting every k tells still conditions the models on every observat
     // The posterior mean at the best observation matches it closely: the last points are in the model.
     CHECK(agent.best().posterior_mean == Approx(agent.best().fitness).margin(0.02));
 }
+
+TEST_CASE("last_refit reports finite, named hyperparameters that change at each refit") {
+    AgentOptions o;
+    o.initial_points = 4;
+    o.seed = 11;
+    Agent agent(quadratic_problem(), o, {0.0, 0.0});
+    CHECK(agent.last_refit().count == 0);
+    CHECK(agent.last_refit().models.empty());
+
+    auto tell_batch = [&](int q) {
+        for (const auto& x : agent.ask(q)) agent.tell(observe(x, quadratic(x)));
+    };
+    tell_batch(4);
+    const RefitReport first = agent.last_refit();
+    REQUIRE(first.count >= 1);
+    REQUIRE(first.models.size() == 1);
+    const ModelHyperparameters& m = first.models[0];
+    CHECK(m.model == "f");
+    CHECK(m.observations == 4);
+    CHECK(first.observations == 4);
+    CHECK(first.tell == 4);
+    CHECK(std::isfinite(m.objective));
+    CHECK(std::isfinite(m.log_marginal_likelihood));
+    REQUIRE(!m.names.empty());
+    REQUIRE(m.names.size() == m.values.size());
+    for (std::size_t i = 0; i < m.values.size(); ++i) {
+        CHECK(!m.names[i].empty());
+        CHECK(std::isfinite(m.values[i]));
+    }
+
+    tell_batch(1);
+    const RefitReport& second = agent.last_refit();
+    CHECK(second.count == first.count + 1);
+    CHECK(second.tell == 5);
+    REQUIRE(second.models.size() == 1);
+    CHECK(second.models[0].observations == 5);
+    CHECK(second.models[0].names == m.names);
+    CHECK(second.models[0].values != m.values);  // refit on new data moves the optimum
+}
+
+TEST_CASE("last_refit is unchanged by a tell that only conditions the models") {
+    AgentOptions o;
+    o.initial_points = 3;
+    o.refit_every = 2;
+    Agent agent(quadratic_problem(), o, {0.0, 0.0});
+    agent.tell(observe({0.1, 0.1}, quadratic({0.1, 0.1})));  // tell 1: the fresh GP is fitted
+    REQUIRE(agent.last_refit().count == 1);
+    agent.tell(observe({-0.5, 0.4}, quadratic({-0.5, 0.4})));  // tell 2: refit
+    REQUIRE(agent.last_refit().count == 2);
+    agent.tell(observe({0.7, -0.6}, quadratic({0.7, -0.6})));  // tell 3: condition only
+    CHECK(agent.last_refit().count == 2);
+    CHECK(agent.last_refit().tell == 2);
+}

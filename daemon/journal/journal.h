@@ -95,6 +95,8 @@ public:
     // One transaction: when this returns, the sample is on disk.
     void record_sample(const Sample& s);
     void record_refit(const Refit& r);
+    // Every model refit at one tell, in one transaction.
+    void record_refits(const std::vector<Refit>& refits);
     void record_event(std::int64_t run_id, const Event& e);
     void record_image(std::int64_t run_id, const BeamImage& img);
     void end_run(std::int64_t run_id, const std::string& status, const std::string& message);

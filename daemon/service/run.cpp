@@ -39,6 +39,7 @@ struct Run::Loop {
     std::vector<double> best_x;
     double best = -INFINITY;
     int iteration = 0;
+    int refits_journaled = 0;  // Agent::last_refit().count already in the journal
     int failed_moves = 0;
     bool initial_done = false;
     bool kept_start_image = false;
@@ -221,6 +222,8 @@ void Run::execute() {
             pvs_.post_sample(s.fitness.value_or(NAN), L.best, dof_names, s.readbacks, L.best_x, {});
         }
         flush();
+        // The replayed refits were journaled by the interrupted run.
+        L.refits_journaled = L.agent->last_refit().count;
         evaluations_ = static_cast<int>(samples.size());
         L.kept_start_image = true;
         log_->info("run {}: resumed; {} samples replayed from {} (no initial sample repeated)", info.id,
@@ -246,6 +249,28 @@ void Run::execute() {
     pvs_.post_run(run_id_);
     journal_.record_event(run_id_, {0, "Connecting", "connected; snapshot " + point_text(b, L.snapshot)});
     fire_(Trigger::Connected, "every PV connected and within its limits");
+
+    // The hyperparameters of a tell() that refit, every model in one transaction (like a sample).
+    auto journal_refit = [&] {
+        const RefitReport& r = L.agent->last_refit();
+        if (r.count == L.refits_journaled) return;
+        L.refits_journaled = r.count;
+        std::vector<Refit> rows;
+        const double t = unix_now();
+        for (const ModelHyperparameters& m : r.models) {
+            Refit row;
+            row.run_id = run_id_;
+            row.samples = m.observations;
+            row.model = m.model;
+            row.t = t;
+            for (std::size_t i = 0; i < m.names.size() && i < m.values.size(); ++i)
+                row.hyperparameters.emplace_back(m.names[i], m.values[i]);
+            // Not hyperparameters, but what the fit reached: log p(y|theta) + log p(theta) (GPML Eq. 5.8).
+            row.hyperparameters.emplace_back("fit_objective", m.objective);
+            rows.push_back(std::move(row));
+        }
+        journal_.record_refits(rows);
+    };
 
     const int q = std::max(1, b.agent.batch);
     const int budget = b.agent.max_evaluations;
@@ -418,6 +443,7 @@ void Run::execute() {
             const auto t1 = Clock::now();
             L.agent->tell(batch);
             L.optimizer_s += std::chrono::duration<double>(Clock::now() - t1).count();
+            journal_refit();
         }
         ++L.iteration;
     }

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -150,6 +151,23 @@ TEST_CASE("A full kb4 alignment over CA ends within 5 % of the twin's known opti
     const double gap = (optimum - final_fitness) / (optimum - start);
     INFO("start " << start << ", final " << final_fitness << ", optimum " << optimum);
     CHECK(gap < 0.05);
+    {
+        // Every refit journaled its models' named, finite hyperparameters.
+        alignd::daemon::Journal j(bl.journal());
+        const auto refits = j.refits(1);
+        CHECK(refits.size() >= 2);
+        const int evaluations = static_cast<int>(j.samples(1).size());
+        for (const auto& r : refits) {
+            CHECK(!r.model.empty());
+            CHECK(r.samples > 0);
+            CHECK(r.samples <= evaluations);
+            CHECK(!r.hyperparameters.empty());
+            for (const auto& [name, value] : r.hyperparameters) {
+                CHECK(!name.empty());
+                CHECK(std::isfinite(value));
+            }
+        }
+    }
     // The report is written beside the journal.
     CHECK(bl.wait_until([&] { return std::filesystem::exists(bl.dir() + "/runs/1/report.html"); }, 60s));
     // A second run without restarting the daemon.
@@ -304,8 +322,7 @@ TEST_CASE(
     auto& config = bl.pv("TWIN:ALIGN:Config");
     CHECK(config.control().enum_strings == std::vector<std::string>{"kb4-again", "kb4"});
     config.put_wait(std::int32_t{1}, 5.0);
-    CHECK(
-        bl.wait_until([&] { return bl.pv("TWIN:ALIGN:ConfigName").get<std::string>() == "kb4"; }, 10s));
+    CHECK(bl.wait_until([&] { return bl.pv("TWIN:ALIGN:ConfigName").get<std::string>() == "kb4"; }, 10s));
     // A bad file: the reload is refused, the old set stays and Message says why.
     std::ofstream(folder + "/broken.yaml") << "beamline: [unclosed\n";
     bl.daemon().signal(SIGHUP);

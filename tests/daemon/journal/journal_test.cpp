@@ -178,3 +178,41 @@ TEST_CASE("Export writes one CSV row per sample and JSON holding the run and its
     CHECK_THAT(json, Catch::Contains("\"outputs\":{\"flux\":1004,\"sigma_x\":2.5}"));
     CHECK_THAT(json, Catch::Contains("\"fitness\":null"));
 }
+
+TEST_CASE("Refits written together round-trip with every model's named hyperparameters, in order") {
+    const auto dir = alignd::test::scratch_dir("journal-refits");
+    std::int64_t id = 0;
+    const std::vector<Refit> first = {
+        {0,
+         8,
+         "flux",
+         {{"log_lengthscale_0", -1.25}, {"log_outputscale", 0.5}, {"fit_objective", -3.5}},
+         1.7e9},
+        {0, 8, "sigma_x", {{"log_lengthscale_0", 0.125}, {"log_noise", -9.0}}, 1.7e9},
+        {0, 8, "validity/class0", {{"log_lengthscale_0", 2.0}}, 1.7e9}};
+    {
+        Journal j(dir + "/journal.sqlite");
+        id = j.begin_run(kb_run());
+        std::vector<Refit> rows = first;
+        for (auto& r : rows) r.run_id = id;
+        j.record_refits(rows);
+        j.record_refits({{id, 9, "flux", {{"log_lengthscale_0", -1.0}}, 1.7e9 + 1}});
+        j.record_refits({});  // nothing refit: nothing written
+    }
+    Journal j(dir + "/journal.sqlite");
+    const auto got = j.refits(id);
+    REQUIRE(got.size() == 4);
+    for (std::size_t i = 0; i < first.size(); ++i) {
+        CHECK(got[i].run_id == id);
+        CHECK(got[i].samples == 8);
+        CHECK(got[i].model == first[i].model);
+        CHECK(got[i].hyperparameters == first[i].hyperparameters);
+        CHECK(got[i].t == first[i].t);
+    }
+    CHECK(got[3].samples == 9);
+    CHECK(got[3].hyperparameters == Named{{"log_lengthscale_0", -1.0}});
+    CHECK(j.refits(id + 1).empty());
+    const std::string json = export_json(j, id);
+    CHECK_THAT(json, Catch::Contains("\"model\":\"sigma_x\""));
+    CHECK_THAT(json, Catch::Contains("\"log_noise\":-9"));
+}

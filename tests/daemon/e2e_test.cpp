@@ -197,11 +197,14 @@ TEST_CASE("Stop during a move halts every motor and reaches Stopped within one s
         std::this_thread::sleep_for(10ms);
     CHECK(bl.state() == "Stopped");
     CHECK_FALSE(any_moving());
-    // Nothing recorded is lost: the journal holds the samples the daemon counted.
-    const int counted = bl.evaluations();
+    // Nothing recorded is lost: once the run has ended (a sample measured before the Stop may still be
+    // committed by the run thread after the motors are stopped), the journal holds exactly the samples
+    // the daemon counted.
     CHECK(
         bl.wait_until([&] { return alignd::daemon::Journal(bl.journal()).run(1).status == "stopped"; }, 10s));
-    CHECK(static_cast<int>(alignd::daemon::Journal(bl.journal()).samples(1).size()) == counted);
+    const int journaled = static_cast<int>(alignd::daemon::Journal(bl.journal()).samples(1).size());
+    CHECK(bl.wait_until([&] { return bl.evaluations() == journaled; }, 2s));
+    CHECK(bl.evaluations() == journaled);
 }
 
 TEST_CASE("After SIGKILL mid-run the restarted daemon resumes without losing a sample", "[.][e2e]") {

@@ -6,11 +6,12 @@ function(alignd_target_defaults target)
   # (GCC bug 105329); it is no finding of ours.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     target_compile_options(${target} PRIVATE -Wno-restrict)
-    # Under -fsanitize GCC 12's flow analysis reports -Wmaybe-uninitialized inside libstdc++'s
-    # <regex> and <functional> (seen in std::function's _M_invoker); the release build keeps it.
-    if(ALIGND_SANITIZE)
-      target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
-    endif()
+  endif()
+  # Instrumented code makes GCC 12 report warnings that are not findings (-Wmaybe-uninitialized
+  # inside libstdc++'s <regex> and std::function under -fsanitize, as GCC's manual warns). The
+  # warnings are still printed; the release build is the -Werror gate.
+  if(ALIGND_SANITIZE)
+    target_compile_options(${target} PRIVATE -Wno-error)
   endif()
   target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 endfunction()

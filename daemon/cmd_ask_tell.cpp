@@ -160,7 +160,11 @@ std::string AskTellSession::handle(const std::string& line) {
     try {
         if (!request.is_object() || request.size() != 1)
             bad("a request is an object with one key: ask, tell, best or state");
-        const auto& [key, value] = *request.items().begin();
+        // Copy the key out of the iterator: a structured binding to *items().begin() refers into a
+        // temporary proxy (ASan: stack-use-after-scope).
+        const auto first = request.begin();
+        const std::string key = first.key();
+        const json& value = first.value();
         json answer;
         if (key == "ask")
             answer = impl_->ask(value);

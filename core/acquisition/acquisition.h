@@ -25,6 +25,12 @@ public:
     // Values of n candidate batches stacked row-wise (n q x d, rows i q .. i q + q - 1 form batch i).
     // The default calls value() per batch; analytic functions evaluate blocks of points at once.
     virtual Eigen::VectorXd values(const Eigen::MatrixXd& candidates, int q) const;
+    // Cheaper values for ranking raw candidates before gradient ascent (same layout as values()).
+    // Only the order matters there; Monte-Carlo functions use a prefix of their base samples.
+    // The default is values().
+    virtual Eigen::VectorXd screen_values(const Eigen::MatrixXd& candidates, int q) const {
+        return values(candidates, q);
+    }
 };
 
 // Multiplicative weights of the acquisition: the probability that a point gives a valid reading

@@ -1,5 +1,6 @@
 #include "core/acquisition/monte_carlo.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -30,6 +31,38 @@ double MonteCarloAcquisition::value(const Eigen::MatrixXd& X, Eigen::MatrixXd* g
     *gradient = samples.pullback(G, gmean);
     if (!context_.weights.empty()) *gradient += glw.asDiagonal() * dlw;
     return v;
+}
+
+Eigen::VectorXd MonteCarloAcquisition::values(const Eigen::MatrixXd& candidates, int q) const {
+    return batch_values(candidates, q, 0);
+}
+
+Eigen::VectorXd MonteCarloAcquisition::screen_values(const Eigen::MatrixXd& candidates, int q) const {
+    return batch_values(candidates, q, kScreenSamples);
+}
+
+Eigen::VectorXd MonteCarloAcquisition::batch_values(const Eigen::MatrixXd& candidates, int q,
+                                                    int num_samples) const {
+    if (q < 1 || q > max_batch() || candidates.rows() % q != 0 || candidates.cols() != dim())
+        throw InvalidInput("Monte-Carlo acquisition values(): " + std::to_string(candidates.rows()) + "x" +
+                           std::to_string(candidates.cols()) + " candidates do not form batches of q = " +
+                           std::to_string(q) + " points of dimension " + std::to_string(dim()));
+    const Eigen::Index n = candidates.rows() / q;
+    // Chunks of about 64 points: the joint posterior of a chunk costs little more than that of one
+    // batch (the cross-covariances dominate), while its unused off-diagonal blocks stay small.
+    const Eigen::Index per_chunk = std::max<Eigen::Index>(1, 64 / q);
+    Eigen::VectorXd out(n);
+    for (Eigen::Index c = 0; c < n; c += per_chunk) {
+        const Eigen::Index m = std::min(per_chunk, n - c);
+        const Eigen::MatrixXd X = candidates.middleRows(c * q, m * q);
+        const PathwiseSamples samples = sampler_->sample_batches(X, q, num_samples);
+        const Eigen::VectorXd lw =
+            context_.weights.empty() ? Eigen::VectorXd::Zero(X.rows()) : context_.weights.log_weights(X);
+        for (Eigen::Index b = 0; b < m; ++b)
+            out(c + b) = reduce(samples.values.middleCols(b * q, q), samples.mean.segment(b * q, q),
+                                lw.segment(b * q, q), nullptr, nullptr, nullptr);
+    }
+    return out;
 }
 
 double MonteCarloMaxAcquisition::reduce(const Eigen::MatrixXd& Y, const Eigen::VectorXd& mean,

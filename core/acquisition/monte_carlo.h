@@ -16,8 +16,16 @@ public:
     int dim() const override { return sampler_->dim(); }
     int max_batch() const override { return sampler_->max_batch(); }
     double value(const Eigen::MatrixXd& X, Eigen::MatrixXd* gradient = nullptr) const override;
+    // Scores chunks of batches through one sampler call and one weight call per chunk; equal to
+    // value() per batch up to round-off.
+    Eigen::VectorXd values(const Eigen::MatrixXd& candidates, int q) const override;
+    // values() from the first kScreenSamples base samples (a prefix of a scrambled Sobol sequence
+    // is itself balanced): a ranking of raw candidates at a quarter of the cost.
+    Eigen::VectorXd screen_values(const Eigen::MatrixXd& candidates, int q) const override;
+    static constexpr int kScreenSamples = 64;
 
 protected:
+    Eigen::VectorXd batch_values(const Eigen::MatrixXd& candidates, int q, int num_samples) const;
     // The Monte-Carlo estimate from samples Y (S x q), the posterior mean (q) and the log weights
     // of the points (q). When G is not null, fills G (S x q), gmean (q) and glw (q) with the
     // derivatives of the estimate in Y, mean and lw.

@@ -1,5 +1,6 @@
 #include "core/acquisition/normal.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -81,9 +82,12 @@ double dlog_ei_h(double z) {
 double log_fatplus(double x, double tau, double* dlog_dx) {
     constexpr double alpha = 0.1;
     const double t = x / tau;
-    // softplus(t) and its derivative sigmoid(t), without overflow.
-    const double sp = t > 30.0 ? t + std::log1p(std::exp(-t)) : std::log1p(std::exp(t));
-    const double sg = t >= 0.0 ? 1.0 / (1.0 + std::exp(-t)) : std::exp(t) / (1.0 + std::exp(t));
+    // softplus(t) = max(t, 0) + log1p(e) and its derivative sigmoid(t), with e = exp(-|t|) <= 1
+    // (no overflow). Below -700 e is exactly 0 in double precision; setting it directly skips
+    // libm's slow underflow path, which qLogEI hits for most samples far below the incumbent.
+    const double e = std::abs(t) > 700.0 ? 0.0 : std::exp(-std::abs(t));
+    const double sp = std::max(t, 0.0) + std::log1p(e);
+    const double sg = t >= 0.0 ? 1.0 / (1.0 + e) : e / (1.0 + e);
     const double cauchy = 1.0 / (1.0 + t * t);
     const double g = sp + alpha * cauchy;  // > 0 for every t
     if (dlog_dx) *dlog_dx = (sg - 2.0 * alpha * t * cauchy * cauchy) / (g * tau);

@@ -1,5 +1,6 @@
 #include "core/acquisition/sampler.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -38,6 +39,22 @@ Eigen::MatrixXd cholesky_adjoint(const Eigen::MatrixXd& L, const Eigen::MatrixXd
     return 0.5 * (S + S.transpose());
 }
 
+PathwiseSamples FitnessSampler::sample_batches(const Eigen::MatrixXd& X, int q, int num_samples) const {
+    if (q < 1 || X.rows() % q != 0)
+        throw InvalidInput("sample_batches: " + std::to_string(X.rows()) + " rows do not form batches of " +
+                           std::to_string(q));
+    const int S = num_samples > 0 ? std::min(num_samples, this->num_samples()) : this->num_samples();
+    PathwiseSamples out;
+    out.values.resize(S, X.rows());
+    out.mean.resize(X.rows());
+    for (Eigen::Index b = 0; b < X.rows(); b += q) {
+        const PathwiseSamples one = sample(X.middleRows(b, q), false);
+        out.values.middleCols(b, q) = one.values.topRows(S);
+        out.mean.segment(b, q) = one.mean;
+    }
+    return out;
+}
+
 GaussianSampler::GaussianSampler(std::shared_ptr<const Model> model, Eigen::MatrixXd base_samples)
     : model_(std::move(model)), base_samples_(std::move(base_samples)) {
     if (!model_) throw InvalidInput("GaussianSampler needs a model");
@@ -70,6 +87,27 @@ PathwiseSamples GaussianSampler::sample(const Eigen::MatrixXd& X, bool with_grad
                                  (dSigma.cwiseProduct(post->dcovariance[i * d + j])).sum();
             return grad;
         };
+    }
+    return out;
+}
+
+PathwiseSamples GaussianSampler::sample_batches(const Eigen::MatrixXd& X, int q, int num_samples) const {
+    if (q < 1 || X.rows() % q != 0)
+        throw InvalidInput("sample_batches: " + std::to_string(X.rows()) + " rows do not form batches of " +
+                           std::to_string(q));
+    if (q > base_samples_.cols())
+        throw InvalidInput("batch of " + std::to_string(q) + " points exceeds the " +
+                           std::to_string(base_samples_.cols()) + " columns of base samples");
+    const Posterior post = model_->posterior(X, false);
+    const Eigen::Index S =
+        num_samples > 0 ? std::min<Eigen::Index>(num_samples, base_samples_.rows()) : base_samples_.rows();
+    const Eigen::MatrixXd Z = base_samples_.topLeftCorner(S, q);
+    PathwiseSamples out;
+    out.mean = post.mean;
+    out.values.resize(S, X.rows());
+    for (Eigen::Index b = 0; b < X.rows(); b += q) {
+        const Eigen::MatrixXd L = cholesky_with_jitter(post.covariance.block(b, b, q, q));
+        out.values.middleCols(b, q) = (Z * L.transpose()).rowwise() + post.mean.segment(b, q).transpose();
     }
     return out;
 }

@@ -27,6 +27,11 @@ public:
     virtual int num_samples() const = 0;
     virtual int max_batch() const = 0;  // q at most the width of the base samples
     virtual PathwiseSamples sample(const Eigen::MatrixXd& X, bool with_gradient) const = 0;
+    // Samples of many independent batches at once, without gradients: X stacks n batches of q rows
+    // (n q x d) and each batch is sampled jointly, exactly as sample() would, with the same base
+    // samples (only the first `num_samples` of them when positive and fewer than all). Used to
+    // score raw candidates; the default calls sample() per batch.
+    virtual PathwiseSamples sample_batches(const Eigen::MatrixXd& X, int q, int num_samples = 0) const;
 };
 
 // Samples of one Gaussian model (a GP, or the affine fitness of independent GPs).
@@ -38,6 +43,9 @@ public:
     int num_samples() const override { return static_cast<int>(base_samples_.rows()); }
     int max_batch() const override { return static_cast<int>(base_samples_.cols()); }
     PathwiseSamples sample(const Eigen::MatrixXd& X, bool with_gradient) const override;
+    // One joint posterior over every row (its q x q diagonal blocks are the batches' posteriors),
+    // so the model's per-call work (transforming inputs, cross-covariances) is shared.
+    PathwiseSamples sample_batches(const Eigen::MatrixXd& X, int q, int num_samples = 0) const override;
 
 private:
     std::shared_ptr<const Model> model_;

@@ -23,6 +23,7 @@
 #include "core/acquisition/q_probability_of_improvement.h"
 #include "core/acquisition/q_upper_confidence_bound.h"
 #include "core/acquisition/upper_confidence_bound.h"
+#include "core/acquisition/validity_quadrature.h"
 #include "core/classifier/dirichlet_classifier.h"
 #include "core/composite/affine_fitness.h"
 #include "core/composite/composite_sampler.h"
@@ -427,9 +428,10 @@ struct Agent::Impl {
         }
         std::vector<std::shared_ptr<const ValidityModel>> w;
         if (classifier) {
-            // A non-owning alias: the classifier outlives every acquisition built during one ask.
-            w.push_back(std::shared_ptr<const ValidityModel>(std::shared_ptr<const ValidityModel>(),
-                                                             classifier.get()));
+            // The same expectation the classifier averages over 256 samples, by Gauss-Hermite
+            // quadrature (validity_quadrature.h): it is evaluated at every L-BFGS step. The
+            // classifier outlives every acquisition built during one ask.
+            w.push_back(std::make_shared<acquisition::ValidityQuadrature>(*classifier, 1));
         }
         for (std::size_t k = 0; k < con_objs.size(); ++k) {
             if (!constraint_gps[k]) continue;

@@ -64,4 +64,23 @@ acquisition::PathwiseSamples CompositeSampler::sample(const Eigen::MatrixXd& X, 
     return out;
 }
 
+acquisition::PathwiseSamples CompositeSampler::sample_batches(const Eigen::MatrixXd& X, int q,
+                                                              int num_samples) const {
+    std::vector<acquisition::PathwiseSamples> per_output;
+    per_output.reserve(samplers_.size());
+    for (const auto& s : samplers_) per_output.push_back(s.sample_batches(X, q, num_samples));
+    const Eigen::Index S = per_output.front().values.rows(), n = X.rows();
+    acquisition::PathwiseSamples out;
+    out.values.resize(S, n);
+    Eigen::VectorXd g(static_cast<Eigen::Index>(samplers_.size()));
+    for (Eigen::Index s = 0; s < S; ++s)
+        for (Eigen::Index i = 0; i < n; ++i) {
+            for (std::size_t k = 0; k < samplers_.size(); ++k)
+                g(static_cast<Eigen::Index>(k)) = per_output[k].values(s, i);
+            out.values(s, i) = fitness_(g);
+        }
+    out.mean = out.values.colwise().mean().transpose();
+    return out;
+}
+
 }  // namespace alignd::composite

@@ -25,6 +25,8 @@ public:
     int max_batch() const override;
     // mean is the Monte-Carlo average of the fitness samples (the fitness of the mean is biased).
     acquisition::PathwiseSamples sample(const Eigen::MatrixXd& X, bool with_gradient) const override;
+    acquisition::PathwiseSamples sample_batches(const Eigen::MatrixXd& X, int q,
+                                                int num_samples = 0) const override;
 
 private:
     std::vector<std::shared_ptr<const Model>> outputs_;

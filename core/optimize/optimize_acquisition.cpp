@@ -63,7 +63,7 @@ double objective(const std::vector<double>& x, std::vector<double>& grad, void* 
 // L-BFGS from one start; returns the best point evaluated (NLopt may stop on round-off after
 // having improved, which is not a failure here).
 OptimizeResult refine(const acquisition::Acquisition& acq, const Eigen::MatrixXd& start, const Box& box,
-                      const OptimizeOptions& options) {
+                      const OptimizeOptions& options, int max_evaluations) {
     const int q = static_cast<int>(start.rows()), d = static_cast<int>(start.cols());
     Problem p{&acq, q, d, 0, -std::numeric_limits<double>::infinity(), {}};
     std::vector<double> x(q * d), lo(q * d), hi(q * d);
@@ -77,7 +77,7 @@ OptimizeResult refine(const acquisition::Acquisition& acq, const Eigen::MatrixXd
     opt.set_lower_bounds(lo);
     opt.set_upper_bounds(hi);
     opt.set_max_objective(objective, &p);
-    opt.set_maxeval(options.max_evaluations);
+    opt.set_maxeval(std::max(1, max_evaluations));
     opt.set_ftol_rel(options.ftol_rel);
     double f = 0.0;
     try {
@@ -114,7 +114,7 @@ OptimizeResult optimize_joint(const acquisition::Acquisition& acquisition, int q
         throw InvalidInput("optimize: batch of " + std::to_string(q) +
                            " points, the acquisition takes at most " +
                            std::to_string(acquisition.max_batch()));
-    const int n_raw = std::max(1, options.raw_candidates);
+    const int n_raw = std::max({1, options.restarts, options.raw_candidates / q});
     const int n_extra = static_cast<int>(options.extra_candidates.size());
     Eigen::MatrixXd candidates(static_cast<Eigen::Index>(n_raw + n_extra) * q, d);
     candidates.topRows(static_cast<Eigen::Index>(n_raw) * q) = raw_points(n_raw * q, box, options.seed);
@@ -124,7 +124,7 @@ OptimizeResult optimize_joint(const acquisition::Acquisition& acquisition, int q
             throw InvalidInput("optimize: an extra candidate batch has the wrong shape");
         candidates.middleRows(static_cast<Eigen::Index>(n_raw + e) * q, q) = box.clamp(b);
     }
-    const Eigen::VectorXd raw_values = acquisition.values(candidates, q);
+    const Eigen::VectorXd raw_values = acquisition.screen_values(candidates, q);
     std::vector<int> order(raw_values.size());
     std::iota(order.begin(), order.end(), 0);
     auto key = [&](int i) {
@@ -133,15 +133,36 @@ OptimizeResult optimize_joint(const acquisition::Acquisition& acquisition, int q
     const int starts = std::min<int>(std::max(1, options.restarts), static_cast<int>(order.size()));
     std::partial_sort(order.begin(), order.begin() + starts, order.end(),
                       [&](int a, int b) { return key(a) > key(b); });
-    OptimizeResult best;
-    best.value = -std::numeric_limits<double>::infinity();
+    // Successive halving: a short L-BFGS run from every start, then the most promising continue
+    // (from where they stopped) with the rest of the evaluation budget.
+    const bool halving = options.screen_evaluations > 0 && options.finalists > 0 &&
+                         options.finalists < starts && options.screen_evaluations < options.max_evaluations;
+    const int first_budget = halving ? options.screen_evaluations : options.max_evaluations;
+    std::vector<OptimizeResult> runs;
     int evaluations = static_cast<int>(raw_values.size());
     for (int s = 0; s < starts; ++s) {
         const Eigen::MatrixXd start = candidates.middleRows(static_cast<Eigen::Index>(order[s]) * q, q);
-        OptimizeResult r = refine(acquisition, start, box, options);
-        evaluations += r.evaluations;
-        if (best.X.size() == 0 || r.value > best.value) best = std::move(r);
+        runs.push_back(refine(acquisition, start, box, options, first_budget));
+        evaluations += runs.back().evaluations;
     }
+    auto better = [](const OptimizeResult& a, const OptimizeResult& b) {
+        const double va = std::isfinite(a.value) ? a.value : -std::numeric_limits<double>::infinity();
+        const double vb = std::isfinite(b.value) ? b.value : -std::numeric_limits<double>::infinity();
+        return va > vb;
+    };
+    std::stable_sort(runs.begin(), runs.end(), better);
+    if (halving) {
+        runs.resize(static_cast<std::size_t>(options.finalists));
+        for (auto& r : runs) {
+            if (r.evaluations < first_budget) continue;  // L-BFGS converged: nothing to continue
+            OptimizeResult more =
+                refine(acquisition, r.X, box, options, options.max_evaluations - first_budget);
+            evaluations += more.evaluations;
+            if (better(more, r)) r = std::move(more);
+        }
+        std::stable_sort(runs.begin(), runs.end(), better);
+    }
+    OptimizeResult best = std::move(runs.front());
     best.evaluations = evaluations;
     return best;
 }

@@ -29,10 +29,17 @@ struct Box {
 };
 
 struct OptimizeOptions {
-    int raw_candidates = 1024;  // Sobol candidates (batches of q points when joint)
-    int restarts = 8;           // best raw candidates refined by L-BFGS
+    // Sobol candidate points; joint batches of q points use raw_candidates / q batches (at least
+    // `restarts`), so the screening cost is the same number of posterior evaluations for every q.
+    int raw_candidates = 1024;
+    int restarts = 8;  // best raw candidates refined by L-BFGS
+    // Successive halving of the restarts: every start runs `screen_evaluations` L-BFGS evaluations,
+    // then only the best `finalists` continue up to max_evaluations in total. 0 disables it (every
+    // start runs max_evaluations).
+    int screen_evaluations = 15;
+    int finalists = 2;
     int max_evaluations = 100;  // acquisition evaluations per L-BFGS run
-    double ftol_rel = 1e-9;
+    double ftol_rel = 1e-6;
     std::uint64_t seed = 0;
     // Extra candidate batches (each q x d, normalized, clamped into the box), e.g. around the
     // incumbent; scored with the raw candidates.

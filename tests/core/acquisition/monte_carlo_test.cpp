@@ -161,3 +161,31 @@ TEST_CASE("The Cholesky adjoint equals finite differences of a scalar function o
             CHECK(bar.cwiseProduct(E).sum() == Approx(fd).epsilon(1e-6).margin(1e-9));
         }
 }
+
+TEST_CASE("Batched Monte-Carlo candidate values equal value() per batch, and screening ranks alike") {
+    auto model = std::make_shared<test::ToyModel>(3);
+    auto sampler = std::make_shared<GaussianSampler>(model, test::normal_samples(256, 4, 9));
+    const int q = 3, n = 40;  // 40 batches: more than one chunk, the last one partial
+    Eigen::MatrixXd C = Eigen::MatrixXd::Random(n * q, 3) * 0.5;
+    C.array() += 0.5;
+    const double best = model->posterior(C.topRows(1), false).mean(0);
+    for (bool w : {false, true}) {
+        for (const auto& a : all_mc(sampler, best, w)) {
+            const Eigen::VectorXd v = a->values(C, q), s = a->screen_values(C, q);
+            REQUIRE(v.size() == n);
+            REQUIRE(s.size() == n);
+            double max_diff = 0.0, mean_abs = 0.0;
+            for (int i = 0; i < n; ++i) {
+                max_diff = std::max(max_diff, std::abs(v(i) - a->value(C.middleRows(i * q, q))));
+                mean_abs += std::abs(v(i)) / n;
+            }
+            CHECK(max_diff <= 1e-9 * std::max(1.0, mean_abs));
+            // The 64-sample screen is an estimate of the same value: close, and best batches agree.
+            Eigen::Index top_v, top_s;
+            v.maxCoeff(&top_v);
+            s.maxCoeff(&top_s);
+            CHECK(std::abs(v(top_v) - v(top_s)) <= 0.1 * std::max(1.0, std::abs(v(top_v))));
+        }
+    }
+    CHECK_THROWS(QLogExpectedImprovement(sampler, context(best, false)).values(C.topRows(5), q));
+}

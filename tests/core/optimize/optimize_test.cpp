@@ -108,3 +108,20 @@ TEST_CASE("Sequential greedy builds each point's acquisition from the points alr
     for (int i = 0; i < 3; ++i)
         for (int k = i + 1; k < 3; ++k) CHECK((r.X.row(i) - r.X.row(k)).norm() > 0.2);
 }
+
+TEST_CASE("Successive halving of the restarts reaches the same maximum with fewer evaluations") {
+    auto model = std::make_shared<test::ToyModel>(3);
+    ExpectedMean em(model, {});
+    optimize::OptimizeOptions all, halving;
+    all.raw_candidates = halving.raw_candidates = 256;
+    all.screen_evaluations = 0;      // every start runs the whole budget
+    halving.screen_evaluations = 3;  // below what L-BFGS needs here, so the finalists continue
+    halving.finalists = 2;
+    const auto a = optimize::optimize_joint(em, 1, box3(), all);
+    const auto h = optimize::optimize_joint(em, 1, box3(), halving);
+    for (int j = 0; j < 3; ++j) CHECK(h.X(0, j) == Approx(M_PI / 2).margin(1e-4));
+    CHECK(h.value == Approx(a.value).epsilon(1e-9));
+    CHECK(h.value == Approx(em.value(h.X)));
+    INFO("evaluations: all starts " << a.evaluations << ", halving " << h.evaluations);
+    CHECK(h.evaluations < a.evaluations);
+}

@@ -534,6 +534,22 @@ struct Agent::Impl {
         return best;
     }
 
+    // The history entry `index` as a BestPoint, with the fitness's posterior mean there when the
+    // models give a Gaussian fitness (otherwise the observed fitness).
+    BestPoint best_point(int index) const {
+        BestPoint b;
+        b.index = index;
+        if (index < 0) return b;
+        const HistoryEntry& h = history[static_cast<std::size_t>(index)];
+        b.x = h.x;
+        b.fitness = h.fitness;
+        b.posterior_mean = h.fitness;
+        if (models_ready)
+            if (ModelPtr fm = gaussian_fitness(fitness_models()))
+                b.posterior_mean = fm->marginal_posterior(to_unit(h.x)).mean(0);
+        return b;
+    }
+
     double best_observed_fitness() const {
         double b = -std::numeric_limits<double>::infinity();
         for (const auto& h : history)
@@ -842,33 +858,11 @@ ConvergenceStatus Agent::converged() const {
 }
 
 BestPoint Agent::best() const {
-    const Impl& s = *impl_;
-    BestPoint b;
-    b.index = s.best_valid_index(true);
-    if (b.index < 0) return b;
-    const HistoryEntry& h = s.history[static_cast<std::size_t>(b.index)];
-    b.x = h.x;
-    b.fitness = h.fitness;
-    b.posterior_mean = h.fitness;
-    if (s.models_ready)
-        if (ModelPtr fm = s.gaussian_fitness(s.fitness_models()))
-            b.posterior_mean = fm->marginal_posterior(s.to_unit(h.x)).mean(0);
-    return b;
+    return impl_->best_point(impl_->best_valid_index(true));
 }
 
 BestPoint Agent::best_observed() const {
-    const Impl& s = *impl_;
-    BestPoint b;
-    b.index = s.best_valid_index(false);
-    if (b.index < 0) return b;
-    const HistoryEntry& h = s.history[static_cast<std::size_t>(b.index)];
-    b.x = h.x;
-    b.fitness = h.fitness;
-    b.posterior_mean = h.fitness;
-    if (s.models_ready)
-        if (ModelPtr fm = s.gaussian_fitness(s.fitness_models()))
-            b.posterior_mean = fm->marginal_posterior(s.to_unit(h.x)).mean(0);
-    return b;
+    return impl_->best_point(impl_->best_valid_index(false));
 }
 
 int Agent::num_observations() const {

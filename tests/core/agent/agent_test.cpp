@@ -407,3 +407,35 @@ TEST_CASE("last_refit is unchanged by a tell that only conditions the models") {
     CHECK(agent.last_refit().count == 2);
     CHECK(agent.last_refit().tell == 2);
 }
+
+TEST_CASE("Cost-aware EI in the agent trades improvement for travel time and still optimizes") {
+    // y moves 50 times slower than x: EI per second of travel should keep most moves short in y.
+    Problem p = quadratic_problem();
+    p.dofs[1].speed = 0.02;
+    auto travel = [](const Agent& agent) {
+        double seconds = 0.0;
+        const auto& h = agent.history();
+        for (std::size_t i = 1; i < h.size(); ++i)
+            seconds += std::max(std::abs(h[i].x[0] - h[i - 1].x[0]) / 1.0,
+                                std::abs(h[i].x[1] - h[i - 1].x[1]) / 0.02);
+        return seconds;
+    };
+    double seconds[2] = {0.0, 0.0};
+    double best[2] = {0.0, 0.0};
+    for (int cost_aware = 0; cost_aware < 2; ++cost_aware) {
+        AgentOptions o;
+        o.raw_candidates = 256;
+        o.cost_aware = cost_aware == 1;
+        o.acquisition = AcquisitionKind::expected_improvement;
+        Agent agent(p, o, {0.0, 0.0});
+        run(agent, 20, 1, quadratic);
+        seconds[cost_aware] = travel(agent);
+        best[cost_aware] = agent.best_observed().fitness;
+        // The design phase is the same for both; afterwards ask() reports the move it proposes.
+        CHECK(agent.last_ask().route_seconds_routed > 0.0);
+    }
+    INFO("travel: plain EI " << seconds[0] << " s, cost-aware " << seconds[1] << " s; best " << best[0]
+                             << ", " << best[1]);
+    CHECK(seconds[1] < 0.7 * seconds[0]);
+    CHECK(best[1] > -0.05);  // still close to the optimum (0 at (0.3, -0.2)) after 20 evaluations
+}

@@ -66,6 +66,10 @@ std::vector<Method> all_methods() {
     single.name = "alignd-single";
     single.options.composite = false;
     m.push_back(single);
+    Method no_tr = def;
+    no_tr.name = "alignd-no-tr";
+    no_tr.options.trust_region = false;
+    m.push_back(no_tr);
     Method ei1 = def;
     ei1.name = "alignd-ei-q1";
     ei1.options.acquisition = AcquisitionKind::expected_improvement;

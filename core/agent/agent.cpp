@@ -592,7 +592,11 @@ struct Agent::Impl {
             const Eigen::RowVectorXd centre = to_unit(history[best].x);
             optimize::Box tr{(centre.array() - tr_length / 2).matrix().transpose(),
                              (centre.array() + tr_length / 2).matrix().transpose()};
-            box = box.intersect(tr);
+            // What the motors can reach (max_step) comes first: when the trust region lies beyond
+            // it, search the reachable box alone rather than nothing.
+            const bool overlap = (tr.lower.array() <= box.upper.array()).all() &&
+                                 (box.lower.array() <= tr.upper.array()).all();
+            if (overlap) box = box.intersect(tr);
         }
         optimize::OptimizeOptions oo;
         oo.raw_candidates = opt.raw_candidates;

@@ -73,14 +73,18 @@ struct AgentOptions {
     BatchStrategy batch_strategy = BatchStrategy::joint;
     double ucb_beta = 4.0;
     int mc_samples = 256;       // quasi-random normal base samples per output (fixed per ask)
-    int raw_candidates = 1024;  // Sobol candidates (batches when q > 1) before gradient ascent
+    int raw_candidates = 1024;  // Sobol candidate points before gradient ascent (raw_candidates / q batches)
     int restarts = 8;           // best raw candidates used as L-BFGS starts
-    bool cost_aware = false;    // EI per second of travel (Snoek et al. 2012), analytic q = 1 only
+    bool cost_aware = false;    // EI per second of travel (Snoek et al. 2012); applies to asks of q = 1
+                                // with EI or log-EI on a Gaussian fitness (others ignore it)
     bool route = true;          // order each batch by least total move time
 
     // Optional restrictions of the search box (in DOF units, per DOF ordered like Problem::dofs).
-    std::vector<double> max_step;       // empty: none; else |x - current| <= max_step[i] per DOF
-    bool trust_region = false;          // box around the best point, grows on success, shrinks on failure
+    std::vector<double> max_step;  // empty: none; else |x - current| <= max_step[i] per DOF
+    // Box around the best point, x1.5 after a batch that improved the best observation, x0.7
+    // otherwise (TuRBO, Eriksson et al. 2019). On by default: measured on B8 and Hartmann-6 it
+    // reaches better points at 50 and 100 evaluations than the global search (docs/agent.md).
+    bool trust_region = true;
     double trust_region_initial = 0.4;  // edge length, fraction of the search range
     double trust_region_min = 0.02;
 

@@ -249,6 +249,13 @@ struct Agent::Impl {
                 if (members.size() >= 2) lg.push_back(members);
             if (any && lg.empty()) g.kernel.transform = kernel::TransformKind::ard;
             g.kernel.latent_groups = lg;
+            // Skew entries S_ij ~ N(0, s^2): one axis of a group of g coupled DOFs rotates through
+            // g - 1 entries, so s = 1 / sqrt(g - 1) keeps the prior rotation of an axis the same for
+            // every group size (s = 1 for coupled pairs; a fully coupled 6-D space gets 0.45
+            // instead of letting 15 free rotations fit a dozen points).
+            std::size_t largest = any ? 0 : static_cast<std::size_t>(da);
+            for (const auto& members : lg) largest = std::max(largest, members.size());
+            if (largest > 2) g.priors.skew_scale = 1.0 / std::sqrt(static_cast<double>(largest - 1));
         }
         return g;
     }

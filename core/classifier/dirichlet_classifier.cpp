@@ -20,6 +20,9 @@ DirichletClassifier::DirichletClassifier(int dim, DirichletClassifierOptions opt
         throw InvalidInput("Dirichlet classifier: alpha_epsilon must be positive");
     gp::GPOptions gp_options = options_.gp;
     if (options_.balanced_mean) gp_options.learn_mean = false;
+    if (options_.validity_lengthscale_prior)
+        gp_options.priors.lengthscale =
+            gp::LogNormalPrior{0.5 * std::log(static_cast<double>(dim)) - 1.35, 1.0};
     for (int c = 0; c < options_.num_classes; ++c) models_.emplace_back(dim, gp_options);
     base_samples_ = sampling::normal_base_samples(options_.num_samples, options_.num_classes, options_.seed);
 }
@@ -61,9 +64,16 @@ void DirichletClassifier::train(const Eigen::MatrixXd& X, const std::vector<int>
                 std::log(options_.alpha_epsilon) - 0.5 * std::log(1.0 / options_.alpha_epsilon + 1.0);
             model.set_mean_constant((0.5 * (in + out) - model.output_offset()) / model.output_scale());
         }
-        gp::FitOptions fit = options_.fit;
-        fit.seed = options_.fit.seed + static_cast<std::uint64_t>(c);
-        model.fit(fit);
+        if (!options_.shared_hyperparameters) {
+            gp::FitOptions fit = options_.fit;
+            fit.seed = options_.fit.seed + static_cast<std::uint64_t>(c);
+            model.fit(fit);
+        }
+    }
+    if (options_.shared_hyperparameters) {
+        std::vector<gp::GaussianProcess*> all;
+        for (auto& m : fitted) all.push_back(&m);
+        gp::GaussianProcess::fit_shared(all, options_.fit);
     }
     models_ = std::move(fitted);  // all or nothing
     trained_ = true;

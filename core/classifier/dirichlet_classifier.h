@@ -24,6 +24,15 @@ struct DirichletClassifierOptions {
     // (instead of learned around the data mean, which favours the majority class between points).
     bool balanced_mean = true;
     gp::GPOptions gp;  // for every class GP (noise is known per point; a floor is still learned)
+    // One kernel hyperparameter vector for all class GPs, fitted jointly (gp::GaussianProcess::
+    // fit_shared). Separately fitted class GPs disagree in lengthscale (the minority class's GP,
+    // precise only at its few points, takes a shorter one), which shrinks the minority class's region.
+    bool shared_hyperparameters = true;
+    // Lengthscale prior of the class GPs: log l ~ N(log(d) / 2 - 1.35, 1), a median of 0.37 in 2-D
+    // (d-scaled as Hvarfner et al. 2024, but about 6x shorter than the regression default: a
+    // validity boundary is a sharper feature than an objective's trend, and the regression prior
+    // lets small valid regions be smoothed away). Replaces gp.priors.lengthscale; false keeps gp's.
+    bool validity_lengthscale_prior = true;
     // Class GPs are fitted with more restarts than the regression default: their objective, under
     // the strongly heteroskedastic Dirichlet noise, has more local optima.
     gp::FitOptions fit{.random_restarts = 4};

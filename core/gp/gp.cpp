@@ -478,60 +478,20 @@ double nlopt_objective(unsigned n, const double* x, double* grad, void* data) {
 
 }  // namespace
 
-FitReport GaussianProcess::fit(const FitOptions& options) {
-    const auto t0 = std::chrono::steady_clock::now();
-    if (X_.rows() == 0) throw InvalidInput("GP fit: no observations (call set_data first)");
-    standardize();
+namespace {
 
-    const Eigen::VectorXd lb = lower_bounds(), ub = upper_bounds();
-    std::vector<int> free;
-    for (int i = 0; i < num_hyperparameters(); ++i) {
-        if (i == idx_noise() && !options_.learn_noise) continue;
-        if (i == idx_mean() && !options_.learn_mean) continue;
-        free.push_back(i);
-    }
-
-    kernel::Kernel k = kernel_;
-    Workspace ws;
-    Eigen::VectorXd prior_grad;
-    const Priors& priors = options_.priors;
+// L-BFGS from every start within the bounds; the best objective seen over all starts wins.
+// `first_is_warm`: start 0 is the warm start (reported as restart 0).
+FitReport run_starts(const std::function<double(const Eigen::VectorXd&, Eigen::VectorXd*)>& evaluate,
+                     const std::vector<int>& free, const std::vector<Eigen::VectorXd>& starts,
+                     const Eigen::VectorXd& lb, const Eigen::VectorXd& ub, const FitOptions& options,
+                     bool first_is_warm, Eigen::VectorXd& best_theta) {
+    FitReport report;
     FitContext ctx;
     ctx.free = free;
-    ctx.evaluate = [&](const Eigen::VectorXd& theta, Eigen::VectorXd* grad) {
-        factorize(theta, k, ws);
-        double value = lml(theta, ws);
-        value += log_prior_at(theta, priors, k.transform(), dim_, idx_noise(), idx_mean(),
-                              grad ? &prior_grad : nullptr);
-        if (grad) {
-            grad->resize(theta.size());
-            lml_gradient(theta, k, ws, *grad);
-            *grad += prior_grad;
-        }
-        return value;
-    };
-
-    // Starting points: the previous fit (or the prior modes), then draws from the priors.
-    std::vector<Eigen::VectorXd> starts;
-    const Eigen::VectorXd base = clamped(fitted_ ? theta_ : default_hyperparameters());
-    if (options.warm_start || options.random_restarts <= 0) starts.push_back(base);
-    std::mt19937_64 rng(options.seed);
-    std::normal_distribution<double> normal(0.0, 1.0);
-    const auto& tr = kernel_.transform();
-    const LogNormalPrior ls = lengthscale_prior(priors, dim_);
-    for (int r = 0; r < options.random_restarts; ++r) {
-        Eigen::VectorXd t = base;
-        t(0) = priors.outputscale.loc + priors.outputscale.scale * normal(rng);
-        for (int i = 0; i < tr.num_lengthscales(); ++i) t(1 + i) = ls.loc + ls.scale * normal(rng);
-        for (int i = 0; i < tr.num_skew(); ++i)
-            t(1 + tr.num_lengthscales() + i) = priors.skew_scale * normal(rng);
-        if (options_.learn_noise) t(idx_noise()) = priors.noise.loc + priors.noise.scale * normal(rng);
-        if (options_.learn_mean) t(idx_mean()) = 0.0;
-        starts.push_back(clamped(t));
-    }
-
-    FitReport report;
+    ctx.evaluate = evaluate;
     double best = -std::numeric_limits<double>::infinity();
-    Eigen::VectorXd best_theta = base;
+    best_theta = starts.front();
     const auto nfree = static_cast<unsigned>(free.size());
     std::vector<double> lbv(nfree), ubv(nfree), x(nfree);
     for (unsigned i = 0; i < nfree; ++i) {
@@ -566,12 +526,72 @@ FitReport GaussianProcess::fit(const FitOptions& options) {
         if (ctx.best > best) {
             best = ctx.best;
             best_theta = ctx.best_theta;
-            report.winning_restart =
-                static_cast<int>(s) + (options.warm_start || options.random_restarts <= 0 ? 0 : 1);
+            report.winning_restart = static_cast<int>(s) + (first_is_warm ? 0 : 1);
             report.iterations = ctx.evaluations;
         }
     }
-    if (!std::isfinite(best)) {
+    report.objective = best;
+    return report;
+}
+
+}  // namespace
+
+std::vector<Eigen::VectorXd> GaussianProcess::fit_starts(const FitOptions& options) const {
+    // Starting points: the previous fit (or the prior modes), then draws from the priors.
+    std::vector<Eigen::VectorXd> starts;
+    const Priors& priors = options_.priors;
+    const Eigen::VectorXd base = clamped(fitted_ ? theta_ : default_hyperparameters());
+    if (options.warm_start || options.random_restarts <= 0) starts.push_back(base);
+    std::mt19937_64 rng(options.seed);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    const auto& tr = kernel_.transform();
+    const LogNormalPrior ls = lengthscale_prior(priors, dim_);
+    for (int r = 0; r < options.random_restarts; ++r) {
+        Eigen::VectorXd t = base;
+        t(0) = priors.outputscale.loc + priors.outputscale.scale * normal(rng);
+        for (int i = 0; i < tr.num_lengthscales(); ++i) t(1 + i) = ls.loc + ls.scale * normal(rng);
+        for (int i = 0; i < tr.num_skew(); ++i)
+            t(1 + tr.num_lengthscales() + i) = priors.skew_scale * normal(rng);
+        if (options_.learn_noise) t(idx_noise()) = priors.noise.loc + priors.noise.scale * normal(rng);
+        if (options_.learn_mean) t(idx_mean()) = 0.0;
+        starts.push_back(clamped(t));
+    }
+    return starts;
+}
+
+FitReport GaussianProcess::fit(const FitOptions& options) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (X_.rows() == 0) throw InvalidInput("GP fit: no observations (call set_data first)");
+    standardize();
+
+    std::vector<int> free;
+    for (int i = 0; i < num_hyperparameters(); ++i) {
+        if (i == idx_noise() && !options_.learn_noise) continue;
+        if (i == idx_mean() && !options_.learn_mean) continue;
+        free.push_back(i);
+    }
+
+    kernel::Kernel k = kernel_;
+    Workspace ws;
+    Eigen::VectorXd prior_grad;
+    const Priors& priors = options_.priors;
+    auto evaluate = [&](const Eigen::VectorXd& theta, Eigen::VectorXd* grad) {
+        factorize(theta, k, ws);
+        double value = lml(theta, ws);
+        value += log_prior_at(theta, priors, k.transform(), dim_, idx_noise(), idx_mean(),
+                              grad ? &prior_grad : nullptr);
+        if (grad) {
+            grad->resize(theta.size());
+            lml_gradient(theta, k, ws, *grad);
+            *grad += prior_grad;
+        }
+        return value;
+    };
+
+    Eigen::VectorXd best_theta;
+    FitReport report = run_starts(evaluate, free, fit_starts(options), lower_bounds(), upper_bounds(),
+                                  options, options.warm_start || options.random_restarts <= 0, best_theta);
+    if (!std::isfinite(report.objective)) {
         std::ostringstream msg;
         msg << "GP fit: no restart reached a finite objective (n = " << X_.rows() << ", d = " << dim_ << ")";
         throw NumericalError(msg.str());
@@ -579,8 +599,79 @@ FitReport GaussianProcess::fit(const FitOptions& options) {
     theta_ = best_theta;
     refactorize();
     fitted_ = true;
-    report.objective = best;
     report.log_marginal_likelihood = log_marginal_likelihood();
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return report;
+}
+
+FitReport GaussianProcess::fit_shared(const std::vector<GaussianProcess*>& models,
+                                      const FitOptions& options) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (models.empty()) throw InvalidInput("GP fit_shared: no models");
+    GaussianProcess& first = *models.front();
+    for (std::size_t m = 0; m < models.size(); ++m) {
+        const GaussianProcess& g = *models[m];
+        if (g.X_.rows() == 0)
+            throw InvalidInput("GP fit_shared: model " + std::to_string(m) + " has no observations");
+        if (g.num_hyperparameters() != first.num_hyperparameters() || g.dim_ != first.dim_)
+            throw InvalidInput("GP fit_shared: model " + std::to_string(m) +
+                               " has a different hyperparameter layout than model 0");
+    }
+    for (GaussianProcess* g : models) g->standardize();
+
+    // Everything but the constant mean is shared; each model's mean stays where it was set.
+    std::vector<int> free;
+    for (int i = 0; i < first.num_hyperparameters(); ++i) {
+        if (i == first.idx_noise() && !first.options_.learn_noise) continue;
+        if (i == first.idx_mean()) continue;
+        free.push_back(i);
+    }
+    std::vector<kernel::Kernel> kernels;
+    for (GaussianProcess* g : models) kernels.push_back(g->kernel_);
+    std::vector<Workspace> ws(models.size());
+    Eigen::VectorXd prior_grad, model_grad, model_theta;
+    auto evaluate = [&](const Eigen::VectorXd& theta, Eigen::VectorXd* grad) {
+        // Sum of the models' log marginal likelihoods plus the shared prior, counted once.
+        double value = log_prior_at(theta, first.options_.priors, first.kernel_.transform(), first.dim_,
+                                    first.idx_noise(), first.idx_mean(), grad ? &prior_grad : nullptr);
+        if (grad) {
+            *grad = prior_grad;
+            (*grad)(first.idx_mean()) = 0.0;
+        }
+        for (std::size_t m = 0; m < models.size(); ++m) {
+            const GaussianProcess& g = *models[m];
+            model_theta = theta;
+            model_theta(g.idx_mean()) = g.theta_(g.idx_mean());
+            g.factorize(model_theta, kernels[m], ws[m]);
+            value += g.lml(model_theta, ws[m]);
+            if (grad) {
+                model_grad.resize(theta.size());
+                g.lml_gradient(model_theta, kernels[m], ws[m], model_grad);
+                model_grad(g.idx_mean()) = 0.0;
+                *grad += model_grad;
+            }
+        }
+        return value;
+    };
+    const bool first_is_warm = options.warm_start || options.random_restarts <= 0;
+    Eigen::VectorXd best_theta;
+    FitReport report = run_starts(evaluate, free, first.fit_starts(options), first.lower_bounds(),
+                                  first.upper_bounds(), options, first_is_warm, best_theta);
+    if (!std::isfinite(report.objective)) {
+        std::ostringstream msg;
+        msg << "GP fit_shared: no restart reached a finite objective (" << models.size()
+            << " models, n = " << first.X_.rows() << ", d = " << first.dim_ << ")";
+        throw NumericalError(msg.str());
+    }
+    report.log_marginal_likelihood = 0.0;
+    for (GaussianProcess* g : models) {
+        const double mean = g->theta_(g->idx_mean());
+        g->theta_ = best_theta;
+        g->theta_(g->idx_mean()) = mean;
+        g->refactorize();
+        g->fitted_ = true;
+        report.log_marginal_likelihood += g->log_marginal_likelihood();
+    }
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return report;
 }

@@ -53,6 +53,12 @@ public:
     // Maximizes log p(y|theta) + log p(theta) with NLopt LD_LBFGS in log space within bounds:
     // the warm start (previous fit) plus random restarts; keeps the best. Re-standardizes y first.
     FitReport fit(const FitOptions& options = {});
+    // Fits one hyperparameter vector shared by several models of the same layout (same dimension
+    // and options; typically the same inputs with different targets, as the Dirichlet classifier's
+    // class GPs): maximizes sum_m log p(y_m | theta) + log p(theta), the prior counted once. Each
+    // model's constant mean is not shared and stays at its set value. Starts as fit() does, from
+    // the first model. The report's log_marginal_likelihood is the sum over the models.
+    static FitReport fit_shared(const std::vector<GaussianProcess*>& models, const FitOptions& options = {});
 
     // log p(y | theta) of the standardized targets (Rasmussen and Williams Eq. 2.30) and its
     // gradient in the hyperparameter vector (Eq. 5.9).
@@ -113,6 +119,7 @@ private:
     void lml_gradient(const Eigen::VectorXd& theta, const kernel::Kernel& k, Workspace& ws,
                       Eigen::Ref<Eigen::VectorXd> grad) const;
     Eigen::VectorXd default_hyperparameters() const;
+    std::vector<Eigen::VectorXd> fit_starts(const FitOptions& options) const;
     Eigen::VectorXd clamped(Eigen::VectorXd theta) const;
     int idx_noise() const { return 1 + kernel_.transform().num_parameters(); }
     int idx_mean() const { return idx_noise() + 1; }

@@ -10,31 +10,31 @@
 using namespace alignd;
 
 namespace {
-int disc_label(const Eigen::RowVectorXd& x) {
-    return (x - Eigen::RowVector2d(0.5, 0.45)).norm() < 0.3 ? 1 : 0;
-}
+struct Disc {
+    Eigen::RowVector2d centre;
+    double radius;
+    int label(const Eigen::RowVectorXd& x) const { return (x - centre).norm() < radius ? 1 : 0; }
+    std::vector<int> labels(const Eigen::MatrixXd& X) const {
+        std::vector<int> l;
+        for (Eigen::Index i = 0; i < X.rows(); ++i) l.push_back(label(X.row(i)));
+        return l;
+    }
+};
+const Disc kDisc{Eigen::RowVector2d(0.5, 0.45), 0.3};
 std::vector<int> labels_of(const Eigen::MatrixXd& X) {
-    std::vector<int> l;
-    for (Eigen::Index i = 0; i < X.rows(); ++i) l.push_back(disc_label(X.row(i)));
-    return l;
+    return kDisc.labels(X);
 }
-}  // namespace
 
-TEST_CASE(
-    "Dirichlet classifier learns a disc-shaped valid region from 64 Sobol points (about 95 percent held "
-    "out)") {
-    // Four scrambled Sobol designs of 64 points (seeds 0-3, not selected). The accuracy of one design
-    // depends on how close its valid points come to the boundary (1-nearest-neighbour gets 93-94 %
-    // on these designs). Measured: 97.1, 91.0, 95.3, 95.8 % (mean 94.8 %): the 95 % target
-    // is met by three of the four designs and missed on average by 0.2 %; asserted here is what holds,
-    // with the per-design figures printed.
+// Mean held-out accuracy over Sobol designs (seeds 0 .. designs-1, not selected) of 64 points,
+// checking each design's accuracy and Brier score on the way.
+double disc_accuracy(const Disc& disc, int designs, double min_accuracy) {
     const Eigen::MatrixXd Xt = sampling::uniform(2000, 2, 7);
-    const std::vector<int> truth = labels_of(Xt);
+    const std::vector<int> truth = disc.labels(Xt);
     double mean_accuracy = 0.0, mean_brier = 0.0;
-    for (std::uint64_t seed = 0; seed < 4; ++seed) {
-        const Eigen::MatrixXd X = sampling::sobol(64, 2, seed);
+    for (int seed = 0; seed < designs; ++seed) {
+        const Eigen::MatrixXd X = sampling::sobol(64, 2, static_cast<std::uint64_t>(seed));
         classifier::DirichletClassifier clf(2);
-        clf.train(X, labels_of(X));
+        clf.train(X, disc.labels(X));
         const Eigen::VectorXd p = clf.probability_valid(Xt);
         int correct = 0;
         double brier = 0.0;
@@ -44,17 +44,36 @@ TEST_CASE(
         }
         const double accuracy = correct / 2000.0;
         brier /= 2000.0;
-        WARN("disc problem, 64 Sobol points (seed " << seed << "): held-out accuracy " << accuracy
-                                                    << ", Brier score " << brier);
-        CHECK(accuracy >= 0.90);
+        WARN("disc of radius " << disc.radius << ", 64 Sobol points (seed " << seed << "): held-out accuracy "
+                               << accuracy << ", Brier score " << brier);
+        CHECK(accuracy >= min_accuracy);
         CHECK(brier < 0.1);
-        mean_accuracy += accuracy / 4;
-        mean_brier += brier / 4;
+        mean_accuracy += accuracy / designs;
+        mean_brier += brier / designs;
         const Eigen::MatrixXd P = clf.probabilities(Xt.topRows(10));
         CHECK((P.rowwise().sum().array() - 1.0).abs().maxCoeff() < 1e-12);
     }
-    WARN("disc problem: mean held-out accuracy " << mean_accuracy << ", mean Brier score " << mean_brier);
-    CHECK(mean_accuracy >= 0.94);
+    WARN("disc of radius " << disc.radius << ": mean held-out accuracy " << mean_accuracy
+                           << ", mean Brier score " << mean_brier);
+    return mean_accuracy;
+}
+}  // namespace
+
+TEST_CASE(
+    "Dirichlet classifier learns a disc-shaped valid region from 64 Sobol points (95 percent held out)") {
+    // The target, as the mean over four scrambled Sobol designs (seeds 0-3, not selected).
+    // Measured with class GPs sharing their hyperparameters: 97.2, 91.6, 96.0, 95.9 % (mean 95.2 %;
+    // seeds 4-11: 95.3, 95.2, 96.2, 95.8, 97.0, 94.8, 97.6, 94.8 %). Design 1 has no valid point
+    // within 0.05 of the boundary and the model's boundary sits inside the disc there (the majority
+    // class wins ties near a convex region), so a per-design 95 % is not met by every design.
+    CHECK(disc_accuracy(kDisc, 4, 0.90) >= 0.95);
+}
+
+TEST_CASE("Dirichlet classifier keeps a small valid region (disc of radius 0.2) from 64 Sobol points") {
+    // 12.6 % of the domain valid. With separately fitted class GPs the valid class's GP took a
+    // shorter lengthscale than the invalid class's and the region shrank (mean 89 %, from 86.5 %);
+    // shared hyperparameters: 96.1, 96.0, 95.5, 98.0 %.
+    CHECK(disc_accuracy(Disc{Eigen::RowVector2d(0.45, 0.5), 0.2}, 4, 0.94) >= 0.95);
 }
 
 TEST_CASE("Dirichlet classifier gradient of the valid probability equals finite differences") {

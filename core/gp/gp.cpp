@@ -13,6 +13,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/gp/cholesky_inverse.h"
 
 namespace alignd::gp {
 
@@ -240,7 +241,7 @@ void GaussianProcess::factorize(const Eigen::VectorXd& theta, kernel::Kernel& k,
     k.set_hyperparameters(theta.head(k.num_hyperparameters()));
     const Eigen::Index n = X_.rows();
     ws.Z = k.transform_inputs(X_);
-    k.gram(ws.Z, ws.Z, ws.Kf, &ws.R);
+    k.gram_symmetric(ws.Z, ws.Kf, &ws.R);
     const double noise = std::exp(theta(idx_noise()));
     ws.L = ws.Kf;
     ws.L.diagonal().array() += noise + known_.array();
@@ -370,11 +371,7 @@ void GaussianProcess::lml_gradient(const Eigen::VectorXd& theta, const kernel::K
     const Eigen::Index n = X_.rows();
     if (n == 0) return;
     // Every n x n buffer lives in the workspace: reused across the optimizer's evaluations.
-    ws.W.setIdentity(n, n);
-    ws.L.triangularView<Eigen::Lower>().solveInPlace(ws.W);  // L^-1
-    ws.Kinv.setZero(n, n);
-    ws.Kinv.selfadjointView<Eigen::Lower>().rankUpdate(ws.W.transpose());  // L^-T L^-1
-    ws.Kinv.triangularView<Eigen::StrictlyUpper>() = ws.Kinv.transpose();
+    cholesky_inverse(ws.L, ws.Kinv, ws.W);  // W is scratch here
     ws.W.noalias() = 0.5 * (ws.alpha * ws.alpha.transpose());
     ws.W -= 0.5 * ws.Kinv;
     const double trace_w = ws.W.trace();

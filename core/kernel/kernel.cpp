@@ -90,6 +90,22 @@ void Kernel::gram(const Eigen::MatrixXd& Z1, const Eigen::MatrixXd& Z2, Eigen::M
     radial_in_place(options_.radial, outputscale_, K.array());
 }
 
+void Kernel::gram_symmetric(const Eigen::MatrixXd& Z, Eigen::MatrixXd& K, Eigen::MatrixXd* R) const {
+    const Eigen::Index n = Z.rows(), d = Z.cols();
+    K.resize(n, n);
+    for (Eigen::Index j = 0; j < n; ++j) {
+        auto col = K.col(j).tail(n - j);  // rows j..n-1
+        col.setZero();
+        for (Eigen::Index k = 0; k < d; ++k) col.array() += (Z.col(k).tail(n - j).array() - Z(j, k)).square();
+        col.array() = col.array().sqrt();
+    }
+    K.triangularView<Eigen::StrictlyUpper>() = K.transpose();
+    if (R) *R = K;
+    for (Eigen::Index j = 0; j < n; ++j)
+        radial_in_place(options_.radial, outputscale_, K.col(j).tail(n - j).array());
+    K.triangularView<Eigen::StrictlyUpper>() = K.transpose();
+}
+
 void Kernel::backprop_gram(const Eigen::MatrixXd& X, const Eigen::MatrixXd& K, const Eigen::MatrixXd& R,
                            Eigen::MatrixXd& W, Eigen::Ref<Eigen::VectorXd> grad) const {
     // d/dlog a^2: K is proportional to a^2.

@@ -41,6 +41,10 @@ public:
     void gram(const Eigen::MatrixXd& Z1, const Eigen::MatrixXd& Z2, Eigen::MatrixXd& K,
               Eigen::MatrixXd* R = nullptr) const;
 
+    // gram(Z, Z, K, R) for the training inputs: distances and kernel values for the lower triangle
+    // only (half the exponentials), mirrored. Same values as gram(Z, Z, ...).
+    void gram_symmetric(const Eigen::MatrixXd& Z, Eigen::MatrixXd& K, Eigen::MatrixXd* R = nullptr) const;
+
     // Chain rule through a symmetric Gram matrix K(X, X): given W = d objective / d K (n x n,
     // symmetric) and R (the distances gram() produced), adds d objective / d theta to `grad`
     // (size num_hyperparameters()). W is overwritten (used as scratch, no n x n allocation).

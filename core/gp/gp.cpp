@@ -495,38 +495,63 @@ FitReport run_starts(const std::function<double(const Eigen::VectorXd&, Eigen::V
         lbv[i] = lb(free[i]);
         ubv[i] = ub(free[i]);
     }
-    for (std::size_t s = 0; s < starts.size(); ++s) {
-        ctx.theta = starts[s];
+    // Runs L-BFGS from `start` for at most `evaluations`; returns the best point seen in ctx.
+    auto run = [&](const Eigen::VectorXd& start, int evaluations) {
+        ctx.theta = start;
         ctx.best = -std::numeric_limits<double>::infinity();
-        ctx.best_theta = starts[s];
-        ctx.evaluations = 0;
-        if (nfree > 0) {
-            nlopt::opt opt(nlopt::LD_LBFGS, nfree);
-            opt.set_lower_bounds(lbv);
-            opt.set_upper_bounds(ubv);
-            opt.set_max_objective(&nlopt_objective, &ctx);
-            opt.set_maxeval(std::max(1, options.max_iterations));
-            opt.set_ftol_rel(options.ftol_rel);
-            opt.set_xtol_rel(options.xtol_rel);
-            for (unsigned i = 0; i < nfree; ++i) x[i] = starts[s](free[i]);
-            double f = 0.0;
-            try {
-                opt.optimize(x, f);
-            } catch (const std::exception&) {
-                // NLopt's roundoff-limited and similar stops: the best point seen is kept below.
-            }
-        } else {
+        ctx.best_theta = start;
+        if (nfree == 0) {
             nlopt_objective(0, nullptr, nullptr, &ctx);
+            return;
         }
+        nlopt::opt opt(nlopt::LD_LBFGS, nfree);
+        opt.set_lower_bounds(lbv);
+        opt.set_upper_bounds(ubv);
+        opt.set_max_objective(&nlopt_objective, &ctx);
+        opt.set_maxeval(std::max(1, evaluations));
+        opt.set_ftol_rel(options.ftol_rel);
+        opt.set_xtol_rel(options.xtol_rel);
+        for (unsigned i = 0; i < nfree; ++i) x[i] = start(free[i]);
+        double f = 0.0;
+        try {
+            opt.optimize(x, f);
+        } catch (const std::exception&) {
+            // NLopt's roundoff-limited and similar stops: the best point seen is kept.
+        }
+    };
+    const int budget = std::max(1, options.max_iterations);
+    const bool screen =
+        starts.size() > 1 && options.screening_iterations > 0 && options.screening_iterations < budget;
+    std::vector<Eigen::VectorXd> reached(starts.size());
+    std::vector<int> used(starts.size(), 0);
+    std::size_t winner = 0;
+    for (std::size_t s = 0; s < starts.size(); ++s) {
+        ctx.evaluations = 0;
+        run(starts[s], screen ? options.screening_iterations : budget);
         report.restart_objectives.push_back(ctx.best);
         report.total_evaluations += ctx.evaluations;
+        reached[s] = ctx.best_theta;
+        used[s] = ctx.evaluations;
         if (ctx.best > best) {
             best = ctx.best;
             best_theta = ctx.best_theta;
-            report.winning_restart = static_cast<int>(s) + (first_is_warm ? 0 : 1);
-            report.iterations = ctx.evaluations;
+            winner = s;
         }
     }
+    if (screen && std::isfinite(best) && used[winner] >= options.screening_iterations) {
+        // The screen's winner continues from where it stopped (a fresh L-BFGS memory).
+        ctx.evaluations = 0;
+        run(reached[winner], budget - used[winner]);
+        report.total_evaluations += ctx.evaluations;
+        used[winner] += ctx.evaluations;
+        if (ctx.best > best) {
+            best = ctx.best;
+            best_theta = ctx.best_theta;
+        }
+        report.restart_objectives[winner] = best;
+    }
+    report.winning_restart = static_cast<int>(winner) + (first_is_warm ? 0 : 1);
+    report.iterations = used[winner];
     report.objective = best;
     return report;
 }
@@ -537,7 +562,21 @@ std::vector<Eigen::VectorXd> GaussianProcess::fit_starts(const FitOptions& optio
     // Starting points: the previous fit (or the prior modes), then draws from the priors.
     std::vector<Eigen::VectorXd> starts;
     const Priors& priors = options_.priors;
-    const Eigen::VectorXd base = clamped(fitted_ ? theta_ : default_hyperparameters());
+    Eigen::VectorXd base = fitted_ ? theta_ : default_hyperparameters();
+    if (!fitted_ && X_.rows() >= 2) {
+        // Median heuristic (e.g. Garreau et al. 2017): every lengthscale at the median pairwise
+        // distance, so the median scaled distance is 1. The prior mode (e^{sqrt 2} sqrt(d): 5.8 at
+        // d = 2, 11.6 at d = 8) gives an almost constant kernel on [0,1]^d, from which L-BFGS
+        // crawls (measured at d = 8, n = 128: 194 evaluations to a worse optimum, against 131).
+        std::vector<double> dist;
+        dist.reserve(static_cast<std::size_t>(X_.rows() * (X_.rows() - 1) / 2));
+        for (Eigen::Index i = 0; i < X_.rows(); ++i)
+            for (Eigen::Index j = 0; j < i; ++j) dist.push_back((X_.row(i) - X_.row(j)).norm());
+        auto mid = dist.begin() + static_cast<std::ptrdiff_t>(dist.size() / 2);
+        std::nth_element(dist.begin(), mid, dist.end());
+        if (*mid > 0.0) base.segment(1, kernel_.transform().num_lengthscales()).setConstant(std::log(*mid));
+    }
+    base = clamped(base);
     if (options.warm_start || options.random_restarts <= 0) starts.push_back(base);
     std::mt19937_64 rng(options.seed);
     std::normal_distribution<double> normal(0.0, 1.0);

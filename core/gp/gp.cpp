@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "core/gp/cholesky_inverse.h"
+#include "core/gp/jitter_cholesky.h"
 
 namespace alignd::gp {
 
@@ -226,11 +227,17 @@ void GaussianProcess::standardize() {
 void GaussianProcess::set_data(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
                                const std::optional<Eigen::VectorXd>& known_noise) {
     validate(X, y, known_noise, "set_data");
+    GaussianProcess before = *this;  // a failed factorization leaves the model as it was
     X_ = X;
     y_ = y;
     known_raw_ = known_noise ? *known_noise : Eigen::VectorXd::Zero(y.size());
     standardize();
-    refactorize();
+    try {
+        refactorize();
+    } catch (...) {
+        *this = std::move(before);
+        throw;
+    }
 }
 
 Eigen::VectorXd GaussianProcess::train_targets() const {
@@ -243,45 +250,11 @@ void GaussianProcess::factorize(const Eigen::VectorXd& theta, kernel::Kernel& k,
     ws.Z = k.transform_inputs(X_);
     k.gram_symmetric(ws.Z, ws.Kf, &ws.R);
     const double noise = std::exp(theta(idx_noise()));
-    ws.L = ws.Kf;
-    ws.L.diagonal().array() += noise + known_.array();
-    ws.jitter = 0.0;
-    if (n == 0) {
-        ws.alpha.resize(0);
-        return;
-    }
-    const double scale = ws.L.diagonal().mean();
-    // Jitter ladder: 0, then 1e-9 .. 1e-3 of the mean diagonal. Each rung is a fresh factorization of
-    // K + (noise + jitter) I; the jitter used is kept (jitter()) so LML and posterior stay consistent.
-    for (double rel = 0.0; rel <= 1e-3 * 1.0001; rel = rel == 0.0 ? 1e-9 : rel * 10.0) {
-        if (rel > 0.0) {
-            ws.L = ws.Kf;
-            ws.L.diagonal().array() += noise + known_.array() + rel * scale;
-        }
-        Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(ws.L);
-        if (llt.info() == Eigen::Success && ws.L.diagonal().allFinite()) {
-            ws.jitter = rel * scale;
-            ws.L.triangularView<Eigen::StrictlyUpper>().setZero();
-            ws.alpha = y_std_.array() - theta(idx_mean());
-            ws.L.triangularView<Eigen::Lower>().solveInPlace(ws.alpha);
-            ws.L.transpose().triangularView<Eigen::Upper>().solveInPlace(ws.alpha);
-            return;
-        }
-    }
-    Eigen::MatrixXd K = ws.Kf;
-    K.diagonal().array() += noise + known_.array();
-    std::ostringstream msg;
-    msg << "GP Cholesky failed for n = " << n << " observations in d = " << dim_
-        << " dimensions even with jitter " << 1e-3 * scale << " (1e-3 of the mean diagonal " << scale << ")";
-    if (K.allFinite()) {
-        const Eigen::VectorXd ev =
-            Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(K, Eigen::EigenvaluesOnly).eigenvalues();
-        msg << "; eigenvalues of K in [" << ev.minCoeff() << ", " << ev.maxCoeff() << "], condition number "
-            << (ev.minCoeff() > 0 ? ev.maxCoeff() / ev.minCoeff() : std::numeric_limits<double>::infinity());
-    } else {
-        msg << "; K contains NaN or inf (hyperparameters out of range?)";
-    }
-    throw NumericalError(msg.str());
+    ws.jitter = jitter_cholesky(ws.Kf, (known_.array() + noise).matrix(), dim_, ws.L);
+    ws.alpha = y_std_.array() - theta(idx_mean());
+    if (n == 0) return;
+    ws.L.triangularView<Eigen::Lower>().solveInPlace(ws.alpha);
+    ws.L.transpose().triangularView<Eigen::Upper>().solveInPlace(ws.alpha);
 }
 
 void GaussianProcess::refactorize() {

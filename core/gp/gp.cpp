@@ -13,6 +13,8 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/gp/cholesky_inverse.h"
+#include "core/gp/jitter_cholesky.h"
 
 namespace alignd::gp {
 
@@ -225,11 +227,17 @@ void GaussianProcess::standardize() {
 void GaussianProcess::set_data(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
                                const std::optional<Eigen::VectorXd>& known_noise) {
     validate(X, y, known_noise, "set_data");
+    GaussianProcess before = *this;  // a failed factorization leaves the model as it was
     X_ = X;
     y_ = y;
     known_raw_ = known_noise ? *known_noise : Eigen::VectorXd::Zero(y.size());
     standardize();
-    refactorize();
+    try {
+        refactorize();
+    } catch (...) {
+        *this = std::move(before);
+        throw;
+    }
 }
 
 Eigen::VectorXd GaussianProcess::train_targets() const {
@@ -240,47 +248,13 @@ void GaussianProcess::factorize(const Eigen::VectorXd& theta, kernel::Kernel& k,
     k.set_hyperparameters(theta.head(k.num_hyperparameters()));
     const Eigen::Index n = X_.rows();
     ws.Z = k.transform_inputs(X_);
-    k.gram(ws.Z, ws.Z, ws.Kf, &ws.R);
+    k.gram_symmetric(ws.Z, ws.Kf, &ws.R);
     const double noise = std::exp(theta(idx_noise()));
-    ws.L = ws.Kf;
-    ws.L.diagonal().array() += noise + known_.array();
-    ws.jitter = 0.0;
-    if (n == 0) {
-        ws.alpha.resize(0);
-        return;
-    }
-    const double scale = ws.L.diagonal().mean();
-    // Jitter ladder: 0, then 1e-9 .. 1e-3 of the mean diagonal. Each rung is a fresh factorization of
-    // K + (noise + jitter) I; the jitter used is kept (jitter()) so LML and posterior stay consistent.
-    for (double rel = 0.0; rel <= 1e-3 * 1.0001; rel = rel == 0.0 ? 1e-9 : rel * 10.0) {
-        if (rel > 0.0) {
-            ws.L = ws.Kf;
-            ws.L.diagonal().array() += noise + known_.array() + rel * scale;
-        }
-        Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(ws.L);
-        if (llt.info() == Eigen::Success && ws.L.diagonal().allFinite()) {
-            ws.jitter = rel * scale;
-            ws.L.triangularView<Eigen::StrictlyUpper>().setZero();
-            ws.alpha = y_std_.array() - theta(idx_mean());
-            ws.L.triangularView<Eigen::Lower>().solveInPlace(ws.alpha);
-            ws.L.transpose().triangularView<Eigen::Upper>().solveInPlace(ws.alpha);
-            return;
-        }
-    }
-    Eigen::MatrixXd K = ws.Kf;
-    K.diagonal().array() += noise + known_.array();
-    std::ostringstream msg;
-    msg << "GP Cholesky failed for n = " << n << " observations in d = " << dim_
-        << " dimensions even with jitter " << 1e-3 * scale << " (1e-3 of the mean diagonal " << scale << ")";
-    if (K.allFinite()) {
-        const Eigen::VectorXd ev =
-            Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(K, Eigen::EigenvaluesOnly).eigenvalues();
-        msg << "; eigenvalues of K in [" << ev.minCoeff() << ", " << ev.maxCoeff() << "], condition number "
-            << (ev.minCoeff() > 0 ? ev.maxCoeff() / ev.minCoeff() : std::numeric_limits<double>::infinity());
-    } else {
-        msg << "; K contains NaN or inf (hyperparameters out of range?)";
-    }
-    throw NumericalError(msg.str());
+    ws.jitter = jitter_cholesky(ws.Kf, (known_.array() + noise).matrix(), dim_, ws.L);
+    ws.alpha = y_std_.array() - theta(idx_mean());
+    if (n == 0) return;
+    ws.L.triangularView<Eigen::Lower>().solveInPlace(ws.alpha);
+    ws.L.transpose().triangularView<Eigen::Upper>().solveInPlace(ws.alpha);
 }
 
 void GaussianProcess::refactorize() {
@@ -370,11 +344,7 @@ void GaussianProcess::lml_gradient(const Eigen::VectorXd& theta, const kernel::K
     const Eigen::Index n = X_.rows();
     if (n == 0) return;
     // Every n x n buffer lives in the workspace: reused across the optimizer's evaluations.
-    ws.W.setIdentity(n, n);
-    ws.L.triangularView<Eigen::Lower>().solveInPlace(ws.W);  // L^-1
-    ws.Kinv.setZero(n, n);
-    ws.Kinv.selfadjointView<Eigen::Lower>().rankUpdate(ws.W.transpose());  // L^-T L^-1
-    ws.Kinv.triangularView<Eigen::StrictlyUpper>() = ws.Kinv.transpose();
+    cholesky_inverse(ws.L, ws.Kinv, ws.W);  // W is scratch here
     ws.W.noalias() = 0.5 * (ws.alpha * ws.alpha.transpose());
     ws.W -= 0.5 * ws.Kinv;
     const double trace_w = ws.W.trace();
@@ -478,41 +448,108 @@ double nlopt_objective(unsigned n, const double* x, double* grad, void* data) {
 
 }  // namespace
 
-FitReport GaussianProcess::fit(const FitOptions& options) {
-    const auto t0 = std::chrono::steady_clock::now();
-    if (X_.rows() == 0) throw InvalidInput("GP fit: no observations (call set_data first)");
-    standardize();
+namespace {
 
-    const Eigen::VectorXd lb = lower_bounds(), ub = upper_bounds();
-    std::vector<int> free;
-    for (int i = 0; i < num_hyperparameters(); ++i) {
-        if (i == idx_noise() && !options_.learn_noise) continue;
-        if (i == idx_mean() && !options_.learn_mean) continue;
-        free.push_back(i);
-    }
-
-    kernel::Kernel k = kernel_;
-    Workspace ws;
-    Eigen::VectorXd prior_grad;
-    const Priors& priors = options_.priors;
+// L-BFGS from every start within the bounds; the best objective seen over all starts wins.
+// `first_is_warm`: start 0 is the warm start (reported as restart 0).
+FitReport run_starts(const std::function<double(const Eigen::VectorXd&, Eigen::VectorXd*)>& evaluate,
+                     const std::vector<int>& free, const std::vector<Eigen::VectorXd>& starts,
+                     const Eigen::VectorXd& lb, const Eigen::VectorXd& ub, const FitOptions& options,
+                     bool first_is_warm, Eigen::VectorXd& best_theta) {
+    FitReport report;
     FitContext ctx;
     ctx.free = free;
-    ctx.evaluate = [&](const Eigen::VectorXd& theta, Eigen::VectorXd* grad) {
-        factorize(theta, k, ws);
-        double value = lml(theta, ws);
-        value += log_prior_at(theta, priors, k.transform(), dim_, idx_noise(), idx_mean(),
-                              grad ? &prior_grad : nullptr);
-        if (grad) {
-            grad->resize(theta.size());
-            lml_gradient(theta, k, ws, *grad);
-            *grad += prior_grad;
+    ctx.evaluate = evaluate;
+    double best = -std::numeric_limits<double>::infinity();
+    best_theta = starts.front();
+    const auto nfree = static_cast<unsigned>(free.size());
+    std::vector<double> lbv(nfree), ubv(nfree), x(nfree);
+    for (unsigned i = 0; i < nfree; ++i) {
+        lbv[i] = lb(free[i]);
+        ubv[i] = ub(free[i]);
+    }
+    // Runs L-BFGS from `start` for at most `evaluations`; returns the best point seen in ctx.
+    auto run = [&](const Eigen::VectorXd& start, int evaluations) {
+        ctx.theta = start;
+        ctx.best = -std::numeric_limits<double>::infinity();
+        ctx.best_theta = start;
+        if (nfree == 0) {
+            nlopt_objective(0, nullptr, nullptr, &ctx);
+            return;
         }
-        return value;
+        nlopt::opt opt(nlopt::LD_LBFGS, nfree);
+        opt.set_lower_bounds(lbv);
+        opt.set_upper_bounds(ubv);
+        opt.set_max_objective(&nlopt_objective, &ctx);
+        opt.set_maxeval(std::max(1, evaluations));
+        opt.set_ftol_rel(options.ftol_rel);
+        opt.set_xtol_rel(options.xtol_rel);
+        for (unsigned i = 0; i < nfree; ++i) x[i] = start(free[i]);
+        double f = 0.0;
+        try {
+            opt.optimize(x, f);
+        } catch (const std::exception&) {
+            // NLopt's roundoff-limited and similar stops: the best point seen is kept.
+        }
     };
+    const int budget = std::max(1, options.max_iterations);
+    const bool screen =
+        starts.size() > 1 && options.screening_iterations > 0 && options.screening_iterations < budget;
+    std::vector<Eigen::VectorXd> reached(starts.size());
+    std::vector<int> used(starts.size(), 0);
+    std::size_t winner = 0;
+    for (std::size_t s = 0; s < starts.size(); ++s) {
+        ctx.evaluations = 0;
+        run(starts[s], screen ? options.screening_iterations : budget);
+        report.restart_objectives.push_back(ctx.best);
+        report.total_evaluations += ctx.evaluations;
+        reached[s] = ctx.best_theta;
+        used[s] = ctx.evaluations;
+        if (ctx.best > best) {
+            best = ctx.best;
+            best_theta = ctx.best_theta;
+            winner = s;
+        }
+    }
+    if (screen && std::isfinite(best) && used[winner] >= options.screening_iterations) {
+        // The screen's winner continues from where it stopped (a fresh L-BFGS memory).
+        ctx.evaluations = 0;
+        run(reached[winner], budget - used[winner]);
+        report.total_evaluations += ctx.evaluations;
+        used[winner] += ctx.evaluations;
+        if (ctx.best > best) {
+            best = ctx.best;
+            best_theta = ctx.best_theta;
+        }
+        report.restart_objectives[winner] = best;
+    }
+    report.winning_restart = static_cast<int>(winner) + (first_is_warm ? 0 : 1);
+    report.iterations = used[winner];
+    report.objective = best;
+    return report;
+}
 
+}  // namespace
+
+std::vector<Eigen::VectorXd> GaussianProcess::fit_starts(const FitOptions& options) const {
     // Starting points: the previous fit (or the prior modes), then draws from the priors.
     std::vector<Eigen::VectorXd> starts;
-    const Eigen::VectorXd base = clamped(fitted_ ? theta_ : default_hyperparameters());
+    const Priors& priors = options_.priors;
+    Eigen::VectorXd base = fitted_ ? theta_ : default_hyperparameters();
+    if (!fitted_ && X_.rows() >= 2) {
+        // Median heuristic (e.g. Garreau et al. 2017): every lengthscale at the median pairwise
+        // distance, so the median scaled distance is 1. The prior mode (e^{sqrt 2} sqrt(d): 5.8 at
+        // d = 2, 11.6 at d = 8) gives an almost constant kernel on [0,1]^d, from which L-BFGS
+        // crawls (measured at d = 8, n = 128: 194 evaluations to a worse optimum, against 131).
+        std::vector<double> dist;
+        dist.reserve(static_cast<std::size_t>(X_.rows() * (X_.rows() - 1) / 2));
+        for (Eigen::Index i = 0; i < X_.rows(); ++i)
+            for (Eigen::Index j = 0; j < i; ++j) dist.push_back((X_.row(i) - X_.row(j)).norm());
+        auto mid = dist.begin() + static_cast<std::ptrdiff_t>(dist.size() / 2);
+        std::nth_element(dist.begin(), mid, dist.end());
+        if (*mid > 0.0) base.segment(1, kernel_.transform().num_lengthscales()).setConstant(std::log(*mid));
+    }
+    base = clamped(base);
     if (options.warm_start || options.random_restarts <= 0) starts.push_back(base);
     std::mt19937_64 rng(options.seed);
     std::normal_distribution<double> normal(0.0, 1.0);
@@ -528,50 +565,42 @@ FitReport GaussianProcess::fit(const FitOptions& options) {
         if (options_.learn_mean) t(idx_mean()) = 0.0;
         starts.push_back(clamped(t));
     }
+    return starts;
+}
 
-    FitReport report;
-    double best = -std::numeric_limits<double>::infinity();
-    Eigen::VectorXd best_theta = base;
-    const auto nfree = static_cast<unsigned>(free.size());
-    std::vector<double> lbv(nfree), ubv(nfree), x(nfree);
-    for (unsigned i = 0; i < nfree; ++i) {
-        lbv[i] = lb(free[i]);
-        ubv[i] = ub(free[i]);
+FitReport GaussianProcess::fit(const FitOptions& options) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (X_.rows() == 0) throw InvalidInput("GP fit: no observations (call set_data first)");
+    standardize();
+
+    std::vector<int> free;
+    for (int i = 0; i < num_hyperparameters(); ++i) {
+        if (i == idx_noise() && !options_.learn_noise) continue;
+        if (i == idx_mean() && !options_.learn_mean) continue;
+        free.push_back(i);
     }
-    for (std::size_t s = 0; s < starts.size(); ++s) {
-        ctx.theta = starts[s];
-        ctx.best = -std::numeric_limits<double>::infinity();
-        ctx.best_theta = starts[s];
-        ctx.evaluations = 0;
-        if (nfree > 0) {
-            nlopt::opt opt(nlopt::LD_LBFGS, nfree);
-            opt.set_lower_bounds(lbv);
-            opt.set_upper_bounds(ubv);
-            opt.set_max_objective(&nlopt_objective, &ctx);
-            opt.set_maxeval(std::max(1, options.max_iterations));
-            opt.set_ftol_rel(options.ftol_rel);
-            opt.set_xtol_rel(options.xtol_rel);
-            for (unsigned i = 0; i < nfree; ++i) x[i] = starts[s](free[i]);
-            double f = 0.0;
-            try {
-                opt.optimize(x, f);
-            } catch (const std::exception&) {
-                // NLopt's roundoff-limited and similar stops: the best point seen is kept below.
-            }
-        } else {
-            nlopt_objective(0, nullptr, nullptr, &ctx);
+
+    kernel::Kernel k = kernel_;
+    Workspace ws;
+    Eigen::VectorXd prior_grad;
+    const Priors& priors = options_.priors;
+    auto evaluate = [&](const Eigen::VectorXd& theta, Eigen::VectorXd* grad) {
+        factorize(theta, k, ws);
+        double value = lml(theta, ws);
+        value += log_prior_at(theta, priors, k.transform(), dim_, idx_noise(), idx_mean(),
+                              grad ? &prior_grad : nullptr);
+        if (grad) {
+            grad->resize(theta.size());
+            lml_gradient(theta, k, ws, *grad);
+            *grad += prior_grad;
         }
-        report.restart_objectives.push_back(ctx.best);
-        report.total_evaluations += ctx.evaluations;
-        if (ctx.best > best) {
-            best = ctx.best;
-            best_theta = ctx.best_theta;
-            report.winning_restart =
-                static_cast<int>(s) + (options.warm_start || options.random_restarts <= 0 ? 0 : 1);
-            report.iterations = ctx.evaluations;
-        }
-    }
-    if (!std::isfinite(best)) {
+        return value;
+    };
+
+    Eigen::VectorXd best_theta;
+    FitReport report = run_starts(evaluate, free, fit_starts(options), lower_bounds(), upper_bounds(),
+                                  options, options.warm_start || options.random_restarts <= 0, best_theta);
+    if (!std::isfinite(report.objective)) {
         std::ostringstream msg;
         msg << "GP fit: no restart reached a finite objective (n = " << X_.rows() << ", d = " << dim_ << ")";
         throw NumericalError(msg.str());
@@ -579,8 +608,79 @@ FitReport GaussianProcess::fit(const FitOptions& options) {
     theta_ = best_theta;
     refactorize();
     fitted_ = true;
-    report.objective = best;
     report.log_marginal_likelihood = log_marginal_likelihood();
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return report;
+}
+
+FitReport GaussianProcess::fit_shared(const std::vector<GaussianProcess*>& models,
+                                      const FitOptions& options) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (models.empty()) throw InvalidInput("GP fit_shared: no models");
+    GaussianProcess& first = *models.front();
+    for (std::size_t m = 0; m < models.size(); ++m) {
+        const GaussianProcess& g = *models[m];
+        if (g.X_.rows() == 0)
+            throw InvalidInput("GP fit_shared: model " + std::to_string(m) + " has no observations");
+        if (g.num_hyperparameters() != first.num_hyperparameters() || g.dim_ != first.dim_)
+            throw InvalidInput("GP fit_shared: model " + std::to_string(m) +
+                               " has a different hyperparameter layout than model 0");
+    }
+    for (GaussianProcess* g : models) g->standardize();
+
+    // Everything but the constant mean is shared; each model's mean stays where it was set.
+    std::vector<int> free;
+    for (int i = 0; i < first.num_hyperparameters(); ++i) {
+        if (i == first.idx_noise() && !first.options_.learn_noise) continue;
+        if (i == first.idx_mean()) continue;
+        free.push_back(i);
+    }
+    std::vector<kernel::Kernel> kernels;
+    for (GaussianProcess* g : models) kernels.push_back(g->kernel_);
+    std::vector<Workspace> ws(models.size());
+    Eigen::VectorXd prior_grad, model_grad, model_theta;
+    auto evaluate = [&](const Eigen::VectorXd& theta, Eigen::VectorXd* grad) {
+        // Sum of the models' log marginal likelihoods plus the shared prior, counted once.
+        double value = log_prior_at(theta, first.options_.priors, first.kernel_.transform(), first.dim_,
+                                    first.idx_noise(), first.idx_mean(), grad ? &prior_grad : nullptr);
+        if (grad) {
+            *grad = prior_grad;
+            (*grad)(first.idx_mean()) = 0.0;
+        }
+        for (std::size_t m = 0; m < models.size(); ++m) {
+            const GaussianProcess& g = *models[m];
+            model_theta = theta;
+            model_theta(g.idx_mean()) = g.theta_(g.idx_mean());
+            g.factorize(model_theta, kernels[m], ws[m]);
+            value += g.lml(model_theta, ws[m]);
+            if (grad) {
+                model_grad.resize(theta.size());
+                g.lml_gradient(model_theta, kernels[m], ws[m], model_grad);
+                model_grad(g.idx_mean()) = 0.0;
+                *grad += model_grad;
+            }
+        }
+        return value;
+    };
+    const bool first_is_warm = options.warm_start || options.random_restarts <= 0;
+    Eigen::VectorXd best_theta;
+    FitReport report = run_starts(evaluate, free, first.fit_starts(options), first.lower_bounds(),
+                                  first.upper_bounds(), options, first_is_warm, best_theta);
+    if (!std::isfinite(report.objective)) {
+        std::ostringstream msg;
+        msg << "GP fit_shared: no restart reached a finite objective (" << models.size()
+            << " models, n = " << first.X_.rows() << ", d = " << first.dim_ << ")";
+        throw NumericalError(msg.str());
+    }
+    report.log_marginal_likelihood = 0.0;
+    for (GaussianProcess* g : models) {
+        const double mean = g->theta_(g->idx_mean());
+        g->theta_ = best_theta;
+        g->theta_(g->idx_mean()) = mean;
+        g->refactorize();
+        g->fitted_ = true;
+        report.log_marginal_likelihood += g->log_marginal_likelihood();
+    }
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return report;
 }

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
@@ -21,6 +22,7 @@
 #include "core/imaging/profile_fit.h"
 #include "core/imaging/robust.h"
 #include "core/imaging/spots.h"
+#include "core/sampling/normal_base_samples.h"
 
 namespace alignd::imaging {
 namespace {
@@ -98,50 +100,90 @@ inline float med3(float a, float b, float c) {
     return std::max(std::min(a, b), std::min(std::max(a, b), c));
 }
 
-// The 3x3 median by sorted columns (each column's sort is shared by three neighbouring pixels):
-// median9 = med3(max of the lows, med3 of the mids, min of the highs). Split into flat loops over
-// restrict pointers so the compiler vectorizes them.
-void sort_columns(const float* __restrict up, const float* __restrict cur, const float* __restrict down,
-                  int count, float* __restrict lo, float* __restrict mid, float* __restrict hi) {
-    for (int X = 0; X < count; ++X) {
-        const float a = up[X], b = cur[X], c = down[X];
+// The 3x3 median by sorted columns: median9 = med3(max of the column lows, med3 of the column
+// mids, min of the column highs) (Paeth's network; exact). Columns a, b, c are (up, cur, down).
+inline float median9(const float* up, const float* cur, const float* down) {
+    float lo[3], mid[3], hi[3];
+    for (int k = 0; k < 3; ++k) {
+        const float a = up[k], b = cur[k], c = down[k];
         const float l = std::min(a, b), h = std::max(a, b);
-        lo[X] = std::min(l, c);
-        hi[X] = std::max(h, c);
-        mid[X] = std::max(l, std::min(h, c));
+        lo[k] = std::min(l, c);
+        hi[k] = std::max(h, c);
+        mid[k] = std::max(l, std::min(h, c));
+    }
+    return med3(max3(lo[0], lo[1], lo[2]), med3(mid[0], mid[1], mid[2]), min3(hi[0], hi[1], hi[2]));
+}
+
+// Column medians of the 3-row neighbourhood, for the candidate bound below.
+void column_median(const float* __restrict up, const float* __restrict cur, const float* __restrict down,
+                   int count, float* __restrict mid) {
+    for (int X = 0; X < count; ++X) mid[X] = med3(up[X], cur[X], down[X]);
+}
+
+// The background-subtracted row, and a flag for every pixel that may be an outlier. The exact test
+// (replace_outliers) needs the 3x3 median; this one only bounds on it: each column has two of its
+// three values at or below its median, so at least six of the nine are at or below the largest
+// column median and at least six at or above the smallest:
+//   lo = min(column medians) <= median9 <= max(column medians) = hi.
+// With r = v - median9 and s = |median9 - b| >= median9 - b >= lo - b (contrast c >= 0):
+//   hot  (r > kr and r > c s)        implies  v - lo > kr and v - lo > c (lo - b);
+//   dead (-r > kr and -r > c s / 2)  implies  hi - v > kr and hi - v > (c / 2) (lo - b).
+// Float rounding is monotone, so every implication holds for the rounded values too: the bound
+// flags every pixel the exact test replaces, without slack. A single hot pixel moves no
+// neighbour's bound (unlike min/max of the nine), so on a camera frame it flags the outliers and
+// the far noise tail only, and the exact median runs there.
+void subtract_and_flag(const float* __restrict cur, const float* __restrict mid, const float* __restrict ramp,
+                       int n, float row_bg, float gx, float kr, float contrast, float* __restrict out,
+                       std::uint8_t* __restrict flag) {
+    const float half = 0.5f * contrast;
+    for (int x = 0; x < n; ++x) {
+        const float v = cur[x + 1];
+        const float lo = min3(mid[x], mid[x + 1], mid[x + 2]), hi = max3(mid[x], mid[x + 1], mid[x + 2]);
+        const float b = row_bg + gx * ramp[x];
+        const float level = lo - b;
+        const float up = v - lo, down = hi - v;
+        const bool hot = (up > kr) & (up > contrast * level);
+        const bool dead = (down > kr) & (down > half * level);
+        out[x] = v - b;
+        flag[x] = static_cast<std::uint8_t>(hot | dead);
     }
 }
 
-// Writes the background-subtracted row with outliers replaced by their median; returns how many.
-// Hot: above the median by the contrast times the median's signal; dead: below it by half that (a
-// sampled Gaussian of sigma >= 1.5 px never has a pixel 0.56 x its neighbourhood median above that
-// median, nor one far below it). Eigen array expressions, because they vectorize where the
-// equivalent scalar loop does not once inlined. `margin` > 0 marks a replaced pixel.
-int replace_outliers(const float* lo, const float* mid, const float* hi, const float* v, const float* ramp,
-                     int n, float row_bg, float gx, float kr, float contrast, float* med_buf, float* out,
-                     float* margin) {
-    using A = Eigen::Map<const Eigen::ArrayXf>;
-    Eigen::Map<Eigen::ArrayXf> med(med_buf, n), o(out, n), mg(margin, n);
-    const A l0(lo, n), l1(lo + 1, n), l2(lo + 2, n), m0(mid, n), m1(mid + 1, n), m2(mid + 2, n);
-    const A h0(hi, n), h1(hi + 1, n), h2(hi + 2, n), val(v, n), x(ramp, n);
-    med = l0.max(l1).max(l2);                  // max of the lows
-    o = m0.min(m1).max(m0.max(m1).min(m2));    // med3 of the mids, o as scratch
-    mg = h0.min(h1).min(h2);                   // min of the highs, margin as scratch
-    med = med.min(o).max(med.max(o).min(mg));  // med3 of the three
-    o = row_bg + gx * x;                       // background
-    mg = (val - med).abs() - kr;
-    mg = mg.min(
-        ((val - med) - contrast * (med - o).abs()).max((med - val) - 0.5f * contrast * (med - o).abs()));
-    o = (mg > 0).select(med, val) - o;
-    return static_cast<int>((mg > 0).count());
+// The exact test on the flagged pixels: a pixel is replaced by its median when
+// |r| > kr and (r > c s, hot, or -r > c s / 2, dead), r = v - median9, s = |median9 - b|. A sampled
+// Gaussian of sigma >= 1.5 px never has a pixel 0.56 s above its neighbourhood median, nor one far
+// below it. Returns the replaced pixels; `sat` (may be null) loses the replaced ones.
+int replace_outliers(const float* up, const float* cur, const float* down, const std::uint8_t* flag,
+                     const float* ramp, int n, float row_bg, float gx, float kr, float contrast, float* out,
+                     std::uint8_t* sat) {
+    const float half = 0.5f * contrast;
+    int replaced = 0;
+    for (int x0 = 0; x0 < n; x0 += 8) {
+        std::uint64_t word = 0;
+        const int len = std::min(8, n - x0);
+        std::memcpy(&word, flag + x0, static_cast<std::size_t>(len));
+        if (word == 0) continue;
+        for (int x = x0; x < x0 + len; ++x) {
+            if (!flag[x]) continue;
+            const float med = median9(up + x, cur + x, down + x);
+            const float v = cur[x + 1];
+            const float b = row_bg + gx * ramp[x];
+            const float s = std::fabs(med - b);
+            const float margin =
+                std::min(std::fabs(v - med) - kr, std::max((v - med) - contrast * s, (med - v) - half * s));
+            if (margin > 0) {
+                out[x] = med - b;
+                ++replaced;
+                if (sat) sat[x] = 0;
+            }
+        }
+    }
+    return replaced;
 }
 
-int count_kept(const std::uint8_t* __restrict sat, const float* __restrict margin, int n) {
+int count_set(const std::uint8_t* __restrict flags, int n) {
     int count = 0;
-    if (margin)
-        for (int x = 0; x < n; ++x) count += sat[x] & static_cast<int>(margin[x] <= 0);
-    else
-        for (int x = 0; x < n; ++x) count += sat[x];
+    for (int x = 0; x < n; ++x) count += flags[x];
     return count;
 }
 
@@ -169,13 +211,14 @@ struct Analyzer::Impl {
     int dark_w = 0, dark_h = 0;
 
     // Working buffers, sized on the first frame of a given ROI and reused after.
-    std::vector<float> work;                       // ROI, background-subtracted, bad pixels replaced
-    std::vector<float> ring[3];                    // raw - dark rows, padded by one pixel each side
-    std::vector<std::uint8_t> sat_ring[3];         // raw >= saturation level
-    std::vector<float> lo, mid, hi;                // sorted columns of the 3x3 neighbourhood
-    std::vector<float> med_row, margin_row, ramp;  // the row's medians, outlier margins, x = 0..n-1
-    std::vector<float> samples, tmp, bx, by;       // background and residual samples
-    std::vector<float> xs, xs2;                    // window column coordinates and their squares
+    std::vector<float> work;                  // ROI, background-subtracted, bad pixels replaced
+    std::vector<float> ring[3];               // raw - dark rows, padded by one pixel each side
+    std::vector<std::uint8_t> sat_ring[3];    // raw >= saturation level
+    std::vector<float> col_mid;               // column medians of the 3x3 neighbourhood
+    std::vector<std::uint8_t> flag_row;       // candidate outliers of the row
+    std::vector<float> ramp;                  // x = 0..n-1
+    std::vector<float> samples, tmp, bx, by;  // background and residual samples
+    std::vector<float> xs, xs2;               // window column coordinates and their squares
     std::vector<double> proj_x, proj_y;
     std::vector<float> col_buf;  // column sums of the window (a vector: keeps its capacity)
     SpotFinder spot_finder;
@@ -200,7 +243,7 @@ struct Analyzer::Impl {
     Plane border_background(double& noise);
     Plane percentile_background(double& noise);
     double residual_scale();
-    Moments window_moments(const Rect& r, float threshold, bool keep_projections);
+    Moments window_moments(const Rect& r, float threshold);
     double outside_pedestal(const Rect& win, double noise);
     void project(const Rect& r, float threshold);
     bool fit_profiles(Rect r, float threshold, ProfileFit& fx, ProfileFit& fy, double cx, double cy,
@@ -293,7 +336,7 @@ Plane Analyzer::Impl::percentile_background(double& noise) {
     // (beam pixels only raise the upper quantiles, which are not used).
     const double p = opt.background_percentile / 100, p4 = p / 4;
     const double q = robust::quantile(samples, p), q4 = robust::quantile(samples, p4);
-    const double zp = robust::normal_quantile(p), z4 = robust::normal_quantile(p4);
+    const double zp = sampling::inverse_normal_cdf(p), z4 = sampling::inverse_normal_cdf(p4);
     Plane pl;
     noise = (q - q4) / (zp - z4);
     pl.level = q - zp * noise;
@@ -316,12 +359,8 @@ double Analyzer::Impl::residual_scale() {
         load(y - 1, r0, nullptr, 0, n);
         load(y, r1, nullptr, 0, n);
         load(y + 1, r2, nullptr, 0, n);
-        for (int x = 1 + (k % sx); x < n - 1; x += sx) {
-            float v[9] = {r0[x - 1], r0[x],     r0[x + 1], r1[x - 1], r1[x],
-                          r1[x + 1], r2[x - 1], r2[x],     r2[x + 1]};
-            std::nth_element(v, v + 4, v + 9);
-            samples.push_back(r1[x] - v[4]);
-        }
+        for (int x = 1 + (k % sx); x < n - 1; x += sx)
+            samples.push_back(r1[x] - median9(r0 + x - 1, r1 + x - 1, r2 + x - 1));
     }
     const double center = robust::median(samples);
     return robust::mad_sigma(samples, center);
@@ -342,7 +381,7 @@ Rect Analyzer::Impl::window_around(const Moments& mo) const {
     return r;
 }
 
-Moments Analyzer::Impl::window_moments(const Rect& r, float threshold, bool keep_projections) {
+Moments Analyzer::Impl::window_moments(const Rect& r, float threshold) {
     // Coordinates relative to the window centre keep <x^2> - <x>^2 free of cancellation.
     const int w = r.width();
     const double x_ref = 0.5 * (r.x0 + r.x1 - 1), y_ref = 0.5 * (r.y0 + r.y1 - 1);
@@ -353,9 +392,6 @@ Moments Analyzer::Impl::window_moments(const Rect& r, float threshold, bool keep
         xs2[i] = xs[i] * xs[i];
     }
     Eigen::Map<const Eigen::ArrayXf> X(xs.data(), w), X2(xs2.data(), w);
-    col_buf.assign(static_cast<std::size_t>(w), 0.0f);
-    Eigen::Map<Eigen::ArrayXf> col(col_buf.data(), w);
-    if (keep_projections) proj_y.resize(static_cast<std::size_t>(r.height()));
     double S0 = 0, Sx = 0, Sxx = 0, Sy = 0, Syy = 0, Sxy = 0;
     for (int y = r.y0; y < r.y1; ++y) {
         Eigen::Map<const Eigen::ArrayXf> row(work.data() + static_cast<std::size_t>(y) * n + r.x0, w);
@@ -366,12 +402,10 @@ Moments Analyzer::Impl::window_moments(const Rect& r, float threshold, bool keep
             s0 = kept.sum();
             s1 = (kept * X).sum();
             s2 = (kept * X2).sum();
-            if (keep_projections) col += kept;
         } else {
             s0 = row.sum();
             s1 = (row * X).sum();
             s2 = (row * X2).sum();
-            if (keep_projections) col += row;
         }
         const double yd = y - y_ref;
         S0 += s0;
@@ -380,7 +414,6 @@ Moments Analyzer::Impl::window_moments(const Rect& r, float threshold, bool keep
         Sy += yd * s0;
         Syy += yd * yd * s0;
         Sxy += yd * s1;
-        if (keep_projections) proj_y[static_cast<std::size_t>(y - r.y0)] = s0;
     }
     // A residual pedestal p contributes p * sum over the window of 1, x, x^2, y, y^2, x y: removed
     // in closed form (the window is symmetric about the reference point, so odd sums vanish).
@@ -392,14 +425,6 @@ Moments Analyzer::Impl::window_moments(const Rect& r, float threshold, bool keep
         S0 -= pedestal * w * h;
         Sxx -= pedestal * sx2 * h;
         Syy -= pedestal * sy2 * w;
-        if (keep_projections) {
-            col -= static_cast<float>(pedestal * h);
-            for (double& v : proj_y) v -= pedestal * w;
-        }
-    }
-    if (keep_projections) {
-        proj_x.resize(static_cast<std::size_t>(w));
-        for (int i = 0; i < w; ++i) proj_x[i] = col[i];
     }
     Moments mo;
     mo.s0 = S0;
@@ -479,7 +504,7 @@ bool Analyzer::Impl::fit_profiles(Rect r, float threshold, ProfileFit& fx, Profi
 Moments Analyzer::Impl::iterate_window(Rect& win, Moments mo, float threshold, int& iterations) {
     Rect before = win;  // detects a 2-cycle between two windows a pixel apart
     for (int it = 1; it <= opt.window_max_iterations; ++it) {
-        const Moments next = window_moments(win, threshold, true);
+        const Moments next = window_moments(win, threshold);
         ++iterations;
         mo = next;
         // A window whose second moment is not positive holds no beam worth the name; keep it and
@@ -557,11 +582,8 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
     for (auto* v : {&xs, &xs2, &col_buf}) v->reserve(static_cast<std::size_t>(n));
     proj_x.reserve(static_cast<std::size_t>(n));
     proj_y.reserve(static_cast<std::size_t>(m));
-    lo.resize(static_cast<std::size_t>(n) + 2);
-    mid.resize(lo.size());
-    hi.resize(lo.size());
-    med_row.resize(static_cast<std::size_t>(n));
-    margin_row.resize(static_cast<std::size_t>(n));
+    col_mid.resize(static_cast<std::size_t>(n) + 2);
+    flag_row.resize(static_cast<std::size_t>(n));
     if (ramp.size() != static_cast<std::size_t>(n)) {
         ramp.resize(static_cast<std::size_t>(n));
         for (int x = 0; x < n; ++x) ramp[x] = static_cast<float>(x);
@@ -588,19 +610,20 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
         const float* up = ring[(y > 0 ? y - 1 : 0) % 3].data();
         const float* cur = ring[y % 3].data();
         const float* down = ring[(y + 1 < m ? y + 1 : y) % 3].data();
-        const std::uint8_t* sat = sat_ring[y % 3].data();
+        std::uint8_t* sat = sat_ring[y % 3].data();
         float* out = work.data() + static_cast<std::size_t>(y) * n;
         const float row_bg = static_cast<float>(bg.at(0, y));
         const float gx = static_cast<float>(bg.gx);
         if (reject) {
-            sort_columns(up, cur, down, n + 2, lo.data(), mid.data(), hi.data());
-            rejected += replace_outliers(lo.data(), mid.data(), hi.data(), cur + 1, ramp.data(), n, row_bg,
-                                         gx, kr, contrast, med_row.data(), out, margin_row.data());
-            if (check_sat) saturated += count_kept(sat, margin_row.data(), n);
+            column_median(up, cur, down, n + 2, col_mid.data());
+            subtract_and_flag(cur, col_mid.data(), ramp.data(), n, row_bg, gx, kr, contrast, out,
+                              flag_row.data());
+            rejected += replace_outliers(up, cur, down, flag_row.data(), ramp.data(), n, row_bg, gx, kr,
+                                         contrast, out, check_sat ? sat : nullptr);
         } else {
-            for (int x = 0; x < n; ++x) out[x] = cur[x + 1] - (row_bg + gx * static_cast<float>(x));
-            if (check_sat) saturated += count_kept(sat, nullptr, n);
+            for (int x = 0; x < n; ++x) out[x] = cur[x + 1] - (row_bg + gx * ramp[x]);
         }
+        if (check_sat) saturated += count_set(sat, n);
         const float row_max = Eigen::Map<const Eigen::ArrayXf>(out, n).maxCoeff();
         if (row_max > peak) {
             peak = row_max;
@@ -666,7 +689,7 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
             if (pedestal != 0) mo = iterate_window(win, mo, threshold, st.window_iterations);
         }
     } else {
-        mo = window_moments(win, threshold, true);
+        mo = window_moments(win, threshold);
         st.window_iterations = 1;
     }
     st.background = bg.level + pedestal;

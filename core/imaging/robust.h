@@ -25,7 +25,4 @@ double mad_sigma(std::span<float> samples, double center);
 double clipped_mean(std::span<const float> samples, double center, double sigma, double k = 3,
                     int iterations = 3);
 
-// Inverse of the standard normal CDF (Acklam's rational approximation, |error| < 1.2e-9).
-double normal_quantile(double p);
-
 }  // namespace alignd::imaging::robust

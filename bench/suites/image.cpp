@@ -57,11 +57,13 @@ double median_cpu_seconds(const std::function<void()>& fn, int repeats) {
 }
 
 template <class T>
-void run_case(const char* name, int w, int h, int reps) {
+void run_case(const char* name, int w, int h, int reps, bool reject = true) {
     const double full_scale = static_cast<double>(std::numeric_limits<T>::max());
     const std::vector<T> img = beam_frame<T>(w, h, full_scale, 1);
     const imaging::ImageView v = imaging::view(img.data(), w, h);
-    imaging::Analyzer analyzer;
+    imaging::AnalysisOptions options;
+    options.reject_bad_pixels = reject;
+    imaging::Analyzer analyzer(options);
     imaging::BeamStats st = analyzer.analyze(v);  // warm-up: buffers sized here
     const double t_analyze = median_seconds([&] { st = analyzer.analyze(v); }, reps);
     const double cpu_analyze = median_cpu_seconds([&] { st = analyzer.analyze(v); }, reps);
@@ -75,6 +77,7 @@ void run_case(const char* name, int w, int h, int reps) {
     JsonLine("image", name)
         .add("width", w)
         .add("height", h)
+        .add("reject_bad_pixels", reject)
         .add("ms_per_frame", t_analyze * 1e3)
         .add("memory_pass_ms", t_pass * 1e3)
         .add("memory_pass_GBps", bytes / t_pass / 1e9)
@@ -98,6 +101,8 @@ void bench_image(const Args& args) {
     run_case<std::uint8_t>("640x480_uint8", 640, 480, reps * 3);
     run_case<std::uint16_t>("1024x1024_uint16", 1024, 1024, reps);
     run_case<std::uint16_t>("2048x2048_uint16", 2048, 2048, reps);
+    // The same frame without the 3x3-median step: what the rest of the pipeline costs.
+    run_case<std::uint16_t>("2048x2048_uint16_no_rejection", 2048, 2048, reps, false);
     run_case<std::uint16_t>("4096x4096_uint16", 4096, 4096, args.quick ? 2 : 5);
 }
 

@@ -245,12 +245,13 @@ struct Analyzer::Impl {
     double residual_scale();
     Moments window_moments(const Rect& r, float threshold);
     double outside_pedestal(const Rect& win, double noise);
-    void project(const Rect& r, float threshold);
+    void project(const Rect& r, const Rect& band, float threshold);
     bool fit_profiles(Rect r, float threshold, ProfileFit& fx, ProfileFit& fy, double cx, double cy,
                       double sx, double sy);
     Moments iterate_window(Rect& win, Moments mo, float threshold, int& iterations);
     double pedestal = 0;  // residual background found outside the window, subtracted by window_moments
-    Rect window_around(const Moments& mo) const;
+    Rect window_around(const Moments& mo, double widths) const;
+    Rect window_around(const Moments& mo) const { return window_around(mo, opt.window_widths); }
     BeamStats analyze(const ImageView& f);
 };
 
@@ -366,10 +367,10 @@ double Analyzer::Impl::residual_scale() {
     return robust::mad_sigma(samples, center);
 }
 
-Rect Analyzer::Impl::window_around(const Moments& mo) const {
+Rect Analyzer::Impl::window_around(const Moments& mo, double widths) const {
     // ISO 11146-3: the integration area is window_widths times the beam width d = 4 sigma, centred.
-    const double hx = std::max(2.0, 2.0 * opt.window_widths * std::sqrt(mo.vxx));
-    const double hy = std::max(2.0, 2.0 * opt.window_widths * std::sqrt(mo.vyy));
+    const double hx = std::max(2.0, 2.0 * widths * std::sqrt(mo.vxx));
+    const double hy = std::max(2.0, 2.0 * widths * std::sqrt(mo.vyy));
     auto clampi = [](double v, int lo, int hi) {
         return static_cast<int>(std::clamp(v, static_cast<double>(lo), static_cast<double>(hi)));
     };
@@ -458,32 +459,51 @@ double Analyzer::Impl::outside_pedestal(const Rect& win, double noise) {
     return robust::clipped_mean(samples, 0.0, noise);
 }
 
-void Analyzer::Impl::project(const Rect& r, float threshold) {
-    const int w = r.width(), h = r.height();
+void Analyzer::Impl::project(const Rect& r, const Rect& band, float threshold) {
+    // proj_x: the columns of r summed over the rows of the band; proj_y: the rows of r summed over
+    // the columns of the band.
+    const bool cut = opt.threshold_moments;
+    const int w = r.width(), bh = band.height();
     col_buf.assign(static_cast<std::size_t>(w), 0.0f);
     Eigen::Map<Eigen::ArrayXf> col(col_buf.data(), w);
-    proj_y.resize(static_cast<std::size_t>(h));
-    for (int y = r.y0; y < r.y1; ++y) {
+    for (int y = band.y0; y < band.y1; ++y) {
         Eigen::Map<const Eigen::ArrayXf> row(work.data() + static_cast<std::size_t>(y) * n + r.x0, w);
-        if (opt.threshold_moments) {
-            const auto kept = (row > threshold).select(row, Eigen::ArrayXf::Zero(w));
-            col += kept;
-            proj_y[static_cast<std::size_t>(y - r.y0)] = kept.sum();
-        } else {
+        if (cut)
+            col += (row > threshold).select(row, Eigen::ArrayXf::Zero(w));
+        else
             col += row;
-            proj_y[static_cast<std::size_t>(y - r.y0)] = row.sum() - pedestal * w;
-        }
     }
     proj_x.resize(static_cast<std::size_t>(w));
-    for (int i = 0; i < w; ++i) proj_x[i] = col[i] - (opt.threshold_moments ? 0.0 : pedestal * h);
+    for (int i = 0; i < w; ++i) proj_x[i] = col[i] - (cut ? 0.0 : pedestal * bh);
+    const int bw = band.width();
+    proj_y.resize(static_cast<std::size_t>(r.height()));
+    for (int y = r.y0; y < r.y1; ++y) {
+        Eigen::Map<const Eigen::ArrayXf> row(work.data() + static_cast<std::size_t>(y) * n + band.x0, bw);
+        proj_y[static_cast<std::size_t>(y - r.y0)] =
+            cut ? (row > threshold).select(row, Eigen::ArrayXf::Zero(bw)).sum() : row.sum() - pedestal * bw;
+    }
 }
 
 bool Analyzer::Impl::fit_profiles(Rect r, float threshold, ProfileFit& fx, ProfileFit& fy, double cx,
                                   double cy, double sx, double sy) {
-    // The fit chooses its own window (window_widths x 4 sigma of the fit, refitted once), so a
-    // noisy moment estimate at low SNR cannot drag it away.
+    // The fit chooses its own window (window_widths x 4 sigma of the fit, refitted until stable),
+    // so a noisy moment estimate at low SNR cannot drag it away. Across the profile only a band of
+    // +-3 sigma is summed: it holds 99.7 % of a Gaussian's flux but half the background noise of
+    // the +-6 sigma window, and the profile of an axis-aligned Gaussian is the same Gaussian for
+    // any band (for correlation rho the band lowers the projected variance by 0.027 rho^2).
+    constexpr double kBandWidths = 1.5;  // half-width 2 x 1.5 sigma (window_around)
+    auto band_for = [&](double bx, double by, double bsx, double bsy) {
+        if (!opt.window) return r;
+        Moments g;
+        g.cx = bx;
+        g.cy = by;
+        g.vxx = bsx * bsx;
+        g.vyy = bsy * bsy;
+        return window_around(g, kBandWidths);
+    };
+    Rect band = band_for(cx, cy, sx, sy);
     for (int pass = 0; pass < 3; ++pass) {
-        project(r, threshold);
+        project(r, band, threshold);
         fx = fit_gaussian_profile(proj_x, r.x0, cx, sx);
         fy = fit_gaussian_profile(proj_y, r.y0, cy, sy);
         if (!fx.ok || !fy.ok) return false;
@@ -495,8 +515,13 @@ bool Analyzer::Impl::fit_profiles(Rect r, float threshold, ProfileFit& fx, Profi
         sx = fx.sigma;
         sy = fy.sigma;
         const Rect nr = window_around(g);
-        if (nr.x0 == r.x0 && nr.x1 == r.x1 && nr.y0 == r.y0 && nr.y1 == r.y1) break;
+        const Rect nb = band_for(cx, cy, sx, sy);
+        auto same = [](const Rect& a, const Rect& b) {
+            return a.x0 == b.x0 && a.x1 == b.x1 && a.y0 == b.y0 && a.y1 == b.y1;
+        };
+        if (same(nr, r) && same(nb, band)) break;
         r = nr;
+        band = nb;
     }
     return true;
 }

@@ -101,8 +101,8 @@ TEST_CASE("At SNR 200 the window moments of a 1.5 px spot hold 2 % and its flux 
     }
 }
 
-TEST_CASE("At SNR 10 the fitted sigma is within 5 % from 5 px up") {
-    const Case cases[] = {{5, 1, 0}, {5, 1.4, 0.3}, {15, 1, 0}, {30, 1.25, 0.2}};
+TEST_CASE("At SNR 10 the fitted sigma is within 5 % from 4 px up") {
+    const Case cases[] = {{4, 1, 0}, {4, 1.4, 0.3}, {5, 1, 0}, {5, 1.4, 0.3}, {15, 1, 0}, {30, 1.25, 0.2}};
     for (const Case& c : cases) {
         for (std::uint64_t seed : {1u, 2u, 3u}) {
             const syn::FrameSpec f = frame_for(c, 10, seed);

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -314,6 +315,7 @@ Plane Analyzer::Impl::border_background(double& noise) {
     strip_end[3] = samples.size();
 
     Plane p;
+    double med_all = 0, sig = -1;  // of the raw samples, when the gradient test needs them
     p.xc = 0.5 * (n - 1);
     p.yc = 0.5 * (m - 1);
     const double half = 0.5 * (bw - 1);
@@ -331,8 +333,8 @@ Plane Analyzer::Impl::border_background(double& noise) {
         // their difference (median: 1.2533 sigma / sqrt(N)); a noise-born tilt would otherwise move
         // the centroid of a large window by a tenth of a pixel.
         tmp.assign(samples.begin(), samples.end());
-        const double med_all = robust::median(tmp);
-        const double sig = robust::mad_sigma(tmp, med_all);
+        med_all = robust::median(tmp);
+        sig = robust::mad_sigma(tmp, med_all);
         auto se = [&](std::size_t a, std::size_t b) {
             return 1.0 / static_cast<double>(std::max<std::size_t>(1, b - a));
         };
@@ -343,11 +345,16 @@ Plane Analyzer::Impl::border_background(double& noise) {
         if (std::fabs(bottom - top) > 3 * se_tb) p.gy = (bottom - top) / ((m - 1 - half) - half);
     }
     // Residuals about the plane: their median and MAD give the noise, their clipped mean the level.
-    for (std::size_t i = 0; i < samples.size(); ++i)
-        samples[i] -= static_cast<float>(p.gx * (bx[i] - p.xc) + p.gy * (by[i] - p.yc));
-    const double med = robust::median(samples);
-    tmp.assign(samples.begin(), samples.end());
-    noise = robust::mad_sigma(tmp, med);
+    // Without a gradient the residuals are the raw samples, whose median and MAD are known already.
+    double med = med_all;
+    if (p.gx != 0 || p.gy != 0 || sig < 0) {
+        for (std::size_t i = 0; i < samples.size(); ++i)
+            samples[i] -= static_cast<float>(p.gx * (bx[i] - p.xc) + p.gy * (by[i] - p.yc));
+        med = robust::median(samples);
+        tmp.assign(samples.begin(), samples.end());
+        sig = robust::mad_sigma(tmp, med);
+    }
+    noise = sig;
     p.level = robust::clipped_mean(samples, med, noise);
     return p;
 }
@@ -472,11 +479,12 @@ Moments Analyzer::Impl::window_moments(const Rect& r, float threshold) {
 }
 
 double Analyzer::Impl::outside_pedestal(const Rect& win, double noise) {
-    // About 64k cleaned pixels of the ROI outside the window, on an even grid.
+    // At most ~64k cleaned pixels of the ROI outside the window, on an even grid.
     const std::size_t outside =
         static_cast<std::size_t>(n) * m - static_cast<std::size_t>(win.width()) * win.height();
     if (outside < 256) return 0;
-    const int step = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(outside) / 65536.0)));
+    const int step =
+        std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(outside) / 65536.0))));
     samples.clear();
     samples.reserve(std::min<std::size_t>(static_cast<std::size_t>(n) * m, 4 * 65536));
     for (int y = step / 2; y < m; y += step) {
@@ -558,7 +566,15 @@ bool Analyzer::Impl::fit_profiles(Rect r, float threshold, ProfileFit& fx, Profi
 }
 
 Moments Analyzer::Impl::iterate_window(Rect& win, Moments mo, float threshold, int& iterations) {
-    Rect before = win;  // detects a 2-cycle between two windows a pixel apart
+    // The next window is a function of the current one alone, so a window seen before means the
+    // iteration cycles from there on: stop at the first repeat. Noise makes cycles of 3-5 windows a
+    // pixel or two apart common at low SNR; waiting for window_max_iterations there only costs time.
+    auto same = [](const Rect& a, const Rect& b) {
+        return a.x0 == b.x0 && a.x1 == b.x1 && a.y0 == b.y0 && a.y1 == b.y1;
+    };
+    constexpr int kHistory = 32;
+    std::array<Rect, kHistory> seen;
+    int count = 0;
     for (int it = 1; it <= opt.window_max_iterations; ++it) {
         const Moments next = window_moments(win, threshold);
         ++iterations;
@@ -566,12 +582,11 @@ Moments Analyzer::Impl::iterate_window(Rect& win, Moments mo, float threshold, i
         // A window whose second moment is not positive holds no beam worth the name; keep it and
         // let the labels speak.
         if (!next.ok) break;
+        seen[count++ % kHistory] = win;
         const Rect nw = window_around(mo);
-        auto same = [](const Rect& a, const Rect& b) {
-            return a.x0 == b.x0 && a.x1 == b.x1 && a.y0 == b.y0 && a.y1 == b.y1;
-        };
-        if (same(nw, win) || same(nw, before) || it == opt.window_max_iterations) break;
-        before = win;
+        bool repeat = false;
+        for (int k = 0; k < std::min(count, kHistory); ++k) repeat = repeat || same(nw, seen[k]);
+        if (repeat || it == opt.window_max_iterations) break;
         win = nw;
     }
     return mo;

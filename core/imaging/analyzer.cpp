@@ -22,6 +22,7 @@
 #include "core/error.h"
 #include "core/imaging/profile_fit.h"
 #include "core/imaging/robust.h"
+#include "core/imaging/row_sums.h"
 #include "core/imaging/spots.h"
 #include "core/sampling/normal_base_samples.h"
 
@@ -186,36 +187,6 @@ int count_set(const std::uint8_t* __restrict flags, int n) {
     int count = 0;
     for (int x = 0; x < n; ++x) count += flags[x];
     return count;
-}
-
-// Sums of v, v x and v x^2 over a row in one pass: eight float lanes (two SSE registers, which the
-// compiler forms from the fixed inner loop; float sums are not reassociated on their own), added
-// in double at the end.
-struct RowSums {
-    double s0, s1, s2;
-};
-RowSums row_moments(const float* __restrict v, const float* __restrict x, const float* __restrict x2, int w) {
-    constexpr int L = 8;
-    float a0[L] = {}, a1[L] = {}, a2[L] = {};
-    int i = 0;
-    for (; i + L <= w; i += L)
-        for (int k = 0; k < L; ++k) {
-            a0[k] += v[i + k];
-            a1[k] += v[i + k] * x[i + k];
-            a2[k] += v[i + k] * x2[i + k];
-        }
-    RowSums r{0, 0, 0};
-    for (; i < w; ++i) {
-        r.s0 += v[i];
-        r.s1 += static_cast<double>(v[i]) * x[i];
-        r.s2 += static_cast<double>(v[i]) * x2[i];
-    }
-    for (int k = 0; k < L; ++k) {
-        r.s0 += a0[k];
-        r.s1 += a1[k];
-        r.s2 += a2[k];
-    }
-    return r;
 }
 
 // Background b(x, y) = level + gx (x - xc) + gy (y - yc) in ROI-local coordinates.

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "core/imaging/row_sums.h"
+
 namespace alignd::imaging {
 
 void SpotFinder::begin() {
@@ -25,23 +27,53 @@ int SpotFinder::find(int i) {
     return i;
 }
 
+namespace {
+
+// First index in [x, n) whose value is (above = true) or is not (above = false) above the
+// threshold, n if none: eight at a time while none of the eight qualifies.
+int scan(const float* row, int x, int n, float threshold, bool above) {
+    for (; x + 8 <= n; x += 8) {
+        int hits = 0;
+        for (int k = 0; k < 8; ++k) hits += (row[x + k] > threshold) == above;
+        if (hits) break;
+    }
+    while (x < n && (row[x] > threshold) != above) ++x;
+    return x;
+}
+
+}  // namespace
+
 void SpotFinder::add_row(int y, const float* row, int n, float threshold) {
+    if (static_cast<int>(ramp_.size()) < n) {
+        const std::size_t old = ramp_.size();
+        ramp_.resize(static_cast<std::size_t>(n));
+        ramp2_.resize(static_cast<std::size_t>(n));
+        for (std::size_t i = old; i < ramp_.size(); ++i) {
+            ramp_[i] = static_cast<float>(i);
+            ramp2_[i] = static_cast<float>(i * i);
+        }
+    }
     const int begin = static_cast<int>(runs_.size());
     int x = 0;
     while (x < n) {
-        while (x < n && !(row[x] > threshold)) ++x;
+        x = scan(row, x, n, threshold, true);
         if (x == n) break;
-        Run r{y, x, x, begin, 0, 0, 0, row[x]};
-        for (; x < n && row[x] > threshold; ++x) {
-            const double w = row[x], xd = x;
-            r.s0 += w;
-            r.s1 += w * xd;
-            r.s2 += w * xd * xd;
-            r.peak = std::max(r.peak, row[x]);
-        }
-        r.x1 = x - 1;
+        const int x1 = scan(row, x, n, threshold, false);
+        // Run sums in run-local coordinates i = x - x0 (small, exact in float), shifted in double:
+        // sum w x = x0 S0 + S1, sum w x^2 = x0^2 S0 + 2 x0 S1 + S2.
+        const RowSums rs = row_moments(row + x, ramp_.data(), ramp2_.data(), x1 - x);
+        const double x0 = x;
+        Run r{y,
+              x,
+              x1 - 1,
+              begin,
+              rs.s0,
+              x0 * rs.s0 + rs.s1,
+              x0 * x0 * rs.s0 + 2 * x0 * rs.s1 + rs.s2,
+              *std::max_element(row + x, row + x1)};
         r.parent = static_cast<int>(runs_.size());
         runs_.push_back(r);
+        x = x1;
     }
     const int end = static_cast<int>(runs_.size());
     // Union with the runs of the row above that touch (8-connectivity: overlap after widening by 1).

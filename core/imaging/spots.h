@@ -35,6 +35,7 @@ private:
     std::vector<Run> runs_;
     std::vector<int> slot_;
     std::vector<Spot> spots_;
+    std::vector<float> ramp_, ramp2_;  // i and i^2, i = 0..n-1, for the run sums
     int prev_begin_ = 0, prev_end_ = 0, prev_y_ = -2;
 };
 

@@ -1,7 +1,9 @@
 // Sums of v, v x and v x^2 over a row segment in one pass, for the window moments and the spot
-// finder's runs. Eight float lanes (two SSE registers, which the compiler forms from the fixed
-// inner loop: it does not reassociate a float sum by itself), added in double at the end.
+// finder's runs. Eight float lanes (two SSE registers, Eigen's fixed-size packets: the compiler does
+// not reassociate a float sum by itself), added in double at the end.
 #pragma once
+
+#include <Eigen/Core>
 
 namespace alignd::imaging {
 
@@ -9,27 +11,22 @@ struct RowSums {
     double s0, s1, s2;
 };
 
-inline RowSums row_moments(const float* __restrict v, const float* __restrict x, const float* __restrict x2,
-                           int w) {
-    constexpr int L = 8;
-    float a0[L] = {}, a1[L] = {}, a2[L] = {};
+inline RowSums row_moments(const float* v, const float* x, const float* x2, int w) {
+    using Lane = Eigen::Array<float, 8, 1>;
+    using Map = Eigen::Map<const Lane, Eigen::Unaligned>;
+    Lane a0 = Lane::Zero(), a1 = Lane::Zero(), a2 = Lane::Zero();
     int i = 0;
-    for (; i + L <= w; i += L)
-        for (int k = 0; k < L; ++k) {
-            a0[k] += v[i + k];
-            a1[k] += v[i + k] * x[i + k];
-            a2[k] += v[i + k] * x2[i + k];
-        }
-    RowSums r{0, 0, 0};
+    for (; i + 8 <= w; i += 8) {
+        const Map val(v + i);
+        a0 += val;
+        a1 += val * Map(x + i);
+        a2 += val * Map(x2 + i);
+    }
+    RowSums r{a0.cast<double>().sum(), a1.cast<double>().sum(), a2.cast<double>().sum()};
     for (; i < w; ++i) {
         r.s0 += v[i];
         r.s1 += static_cast<double>(v[i]) * x[i];
         r.s2 += static_cast<double>(v[i]) * x2[i];
-    }
-    for (int k = 0; k < L; ++k) {
-        r.s0 += a0[k];
-        r.s1 += a1[k];
-        r.s2 += a2[k];
     }
     return r;
 }

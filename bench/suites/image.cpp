@@ -20,9 +20,9 @@ namespace alignd::bench {
 namespace {
 
 // A camera-like frame: Gaussian beam (sigma 4 % of the width), background 100 counts with
-// photon-like noise, 0.1 % hot pixels at full scale.
+// photon-like noise, 0.1 % hot pixels at full scale (unless told otherwise).
 template <class T>
-std::vector<T> beam_frame(int w, int h, double full_scale, std::uint64_t seed) {
+std::vector<T> beam_frame(int w, int h, double full_scale, std::uint64_t seed, double hot_fraction = 0.001) {
     std::mt19937_64 rng(seed);
     std::normal_distribution<double> normal(0, 1);
     std::uniform_real_distribution<double> u(0, 1);
@@ -34,7 +34,7 @@ std::vector<T> beam_frame(int w, int h, double full_scale, std::uint64_t seed) {
             const double dx = (x - cx) / sx, dy = (y - cy) / sy;
             const double mean = bg + amp * std::exp(-0.5 * (dx * dx + dy * dy));
             double v = mean + std::sqrt(mean) * normal(rng);
-            if (u(rng) < 0.001) v = full_scale;
+            if (u(rng) < hot_fraction) v = full_scale;
             img[static_cast<std::size_t>(y) * w + x] = static_cast<T>(std::clamp(v, 0.0, full_scale));
         }
     return img;
@@ -57,9 +57,9 @@ double median_cpu_seconds(const std::function<void()>& fn, int repeats) {
 }
 
 template <class T>
-void run_case(const char* name, int w, int h, int reps, bool reject = true) {
+void run_case(const char* name, int w, int h, int reps, bool reject = true, double hot_fraction = 0.001) {
     const double full_scale = static_cast<double>(std::numeric_limits<T>::max());
-    const std::vector<T> img = beam_frame<T>(w, h, full_scale, 1);
+    const std::vector<T> img = beam_frame<T>(w, h, full_scale, 1, hot_fraction);
     const imaging::ImageView v = imaging::view(img.data(), w, h);
     imaging::AnalysisOptions options;
     options.reject_bad_pixels = reject;
@@ -78,6 +78,7 @@ void run_case(const char* name, int w, int h, int reps, bool reject = true) {
         .add("width", w)
         .add("height", h)
         .add("reject_bad_pixels", reject)
+        .add("hot_fraction", hot_fraction)
         .add("ms_per_frame", t_analyze * 1e3)
         .add("memory_pass_ms", t_pass * 1e3)
         .add("memory_pass_GBps", bytes / t_pass / 1e9)
@@ -101,8 +102,12 @@ void bench_image(const Args& args) {
     run_case<std::uint8_t>("640x480_uint8", 640, 480, reps * 3);
     run_case<std::uint16_t>("1024x1024_uint16", 1024, 1024, reps);
     run_case<std::uint16_t>("2048x2048_uint16", 2048, 2048, reps);
-    // The same frame without the 3x3-median step: what the rest of the pipeline costs.
+    // Without the 3x3-median step: on the same frame (its hot pixels then become spots and inflate
+    // the window), and on a frame without hot pixels, with and without rejection: the difference
+    // of the last two is what the median step costs.
     run_case<std::uint16_t>("2048x2048_uint16_no_rejection", 2048, 2048, reps, false);
+    run_case<std::uint16_t>("2048x2048_uint16_clean", 2048, 2048, reps, true, 0.0);
+    run_case<std::uint16_t>("2048x2048_uint16_clean_no_rejection", 2048, 2048, reps, false, 0.0);
     run_case<std::uint16_t>("4096x4096_uint16", 4096, 4096, args.quick ? 2 : 5);
 }
 

@@ -14,7 +14,6 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
@@ -122,7 +121,7 @@ void column_median(const float* __restrict up, const float* __restrict cur, cons
     for (int X = 0; X < count; ++X) mid[X] = med3(up[X], cur[X], down[X]);
 }
 
-// The background-subtracted row, and a flag for every pixel that may be an outlier. The exact test
+// The candidate bound: a pixel may be an outlier. The exact test
 // (replace_outliers) needs the 3x3 median; this one only bounds on it: each column has two of its
 // three values at or below its median, so at least six of the nine are at or below the largest
 // column median and at least six at or above the smallest:
@@ -134,42 +133,59 @@ void column_median(const float* __restrict up, const float* __restrict cur, cons
 // flags every pixel the exact test replaces, without slack. A single hot pixel moves no
 // neighbour's bound (unlike min/max of the nine), so on a camera frame it flags the outliers and
 // the far noise tail only, and the exact median runs there.
-void subtract_and_flag(const float* __restrict cur, const float* __restrict mid, const float* __restrict ramp,
-                       int n, float row_bg, float gx, float kr, float contrast, float* __restrict out,
-                       std::uint8_t* __restrict flag) {
-    const float half = 0.5f * contrast;
-    for (int x = 0; x < n; ++x) {
-        const float v = cur[x + 1];
-        const float lo = min3(mid[x], mid[x + 1], mid[x + 2]), hi = max3(mid[x], mid[x + 1], mid[x + 2]);
-        const float b = row_bg + gx * ramp[x];
-        const float level = lo - b;
-        const float up = v - lo, down = hi - v;
-        const bool hot = (up > kr) & (up > contrast * level);
-        const bool dead = (down > kr) & (down > half * level);
-        out[x] = v - b;
-        flag[x] = static_cast<std::uint8_t>(hot | dead);
-    }
+// In margin form, > 0 iff the pixel is flagged (for finite floats a > b iff fl(a - b) > 0).
+inline float candidate_margin(float v, float lo, float hi, float b, float kr, float contrast, float half) {
+    const float level = lo - b, up = v - lo, down = hi - v;
+    return std::max(std::min(up - kr, up - contrast * level), std::min(down - kr, down - half * level));
 }
 
-// The exact test on the flagged pixels: a pixel is replaced by its median when
+// Writes the background-subtracted row and lists the blocks of eight pixels (by first index) that
+// hold a flagged pixel; returns how many. Eigen fixed-size lanes (two SSE registers per block).
+int subtract_and_flag(const float* cur, const float* mid, const float* ramp, int n, float row_bg, float gx,
+                      float kr, float contrast, float* out, int* blocks) {
+    using Lane = Eigen::Array<float, 8, 1>;
+    using In = Eigen::Map<const Lane, Eigen::Unaligned>;
+    using Out = Eigen::Map<Lane, Eigen::Unaligned>;
+    const float half = 0.5f * contrast;
+    int count = 0, x0 = 0;
+    for (; x0 + 8 <= n; x0 += 8) {
+        const In v(cur + 1 + x0), m0(mid + x0), m1(mid + x0 + 1), m2(mid + x0 + 2);
+        const Lane lo = m0.min(m1).min(m2), hi = m0.max(m1).max(m2);
+        const Lane b = row_bg + gx * In(ramp + x0);
+        const Lane level = lo - b, up = v - lo, down = hi - v;
+        Out(out + x0) = v - b;
+        const Lane margin = (up - kr).min(up - contrast * level).max((down - kr).min(down - half * level));
+        if ((margin > 0.0f).any()) blocks[count++] = x0;
+    }
+    bool tail = false;
+    for (int x = x0; x < n; ++x) {
+        const float v = cur[x + 1], b = row_bg + gx * ramp[x];
+        out[x] = v - b;
+        tail = tail || candidate_margin(v, min3(mid[x], mid[x + 1], mid[x + 2]),
+                                        max3(mid[x], mid[x + 1], mid[x + 2]), b, kr, contrast, half) > 0;
+    }
+    if (tail) blocks[count++] = x0;
+    return count;
+}
+
+// The exact test on the flagged pixels of the listed blocks: a pixel is replaced by its median when
 // |r| > kr and (r > c s, hot, or -r > c s / 2, dead), r = v - median9, s = |median9 - b|. A sampled
 // Gaussian of sigma >= 1.5 px never has a pixel 0.56 s above its neighbourhood median, nor one far
 // below it. Returns the replaced pixels; `sat` (may be null) loses the replaced ones.
-int replace_outliers(const float* up, const float* cur, const float* down, const std::uint8_t* flag,
-                     const float* ramp, int n, float row_bg, float gx, float kr, float contrast, float* out,
-                     std::uint8_t* sat) {
+int replace_outliers(const float* up, const float* cur, const float* down, const float* mid,
+                     const int* blocks, int count, const float* ramp, int n, float row_bg, float gx, float kr,
+                     float contrast, float* out, std::uint8_t* sat) {
     const float half = 0.5f * contrast;
     int replaced = 0;
-    for (int x0 = 0; x0 < n; x0 += 8) {
-        std::uint64_t word = 0;
-        const int len = std::min(8, n - x0);
-        std::memcpy(&word, flag + x0, static_cast<std::size_t>(len));
-        if (word == 0) continue;
-        for (int x = x0; x < x0 + len; ++x) {
-            if (!flag[x]) continue;
-            const float med = median9(up + x, cur + x, down + x);
+    for (int i = 0; i < count; ++i) {
+        const int x1 = std::min(n, blocks[i] + 8);
+        for (int x = blocks[i]; x < x1; ++x) {
             const float v = cur[x + 1];
             const float b = row_bg + gx * ramp[x];
+            if (!(candidate_margin(v, min3(mid[x], mid[x + 1], mid[x + 2]),
+                                   max3(mid[x], mid[x + 1], mid[x + 2]), b, kr, contrast, half) > 0))
+                continue;
+            const float med = median9(up + x, cur + x, down + x);
             const float s = std::fabs(med - b);
             const float margin =
                 std::min(std::fabs(v - med) - kr, std::max((v - med) - contrast * s, (med - v) - half * s));
@@ -217,7 +233,7 @@ struct Analyzer::Impl {
     std::vector<float> ring[3];               // raw - dark rows, padded by one pixel each side
     std::vector<std::uint8_t> sat_ring[3];    // raw >= saturation level
     std::vector<float> col_mid;               // column medians of the 3x3 neighbourhood
-    std::vector<std::uint8_t> flag_row;       // candidate outliers of the row
+    std::vector<int> flag_blocks;             // blocks of eight pixels of the row holding a candidate
     std::vector<float> ramp;                  // x = 0..n-1
     std::vector<float> samples, tmp, bx, by;  // background and residual samples
     std::vector<float> xs, xs2;               // window column coordinates and their squares
@@ -625,7 +641,7 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
     proj_x.reserve(static_cast<std::size_t>(n));
     proj_y.reserve(static_cast<std::size_t>(m));
     col_mid.resize(static_cast<std::size_t>(n) + 2);
-    flag_row.resize(static_cast<std::size_t>(n));
+    flag_blocks.resize(static_cast<std::size_t>(n) / 8 + 1);
     if (ramp.size() != static_cast<std::size_t>(n)) {
         ramp.resize(static_cast<std::size_t>(n));
         for (int x = 0; x < n; ++x) ramp[x] = static_cast<float>(x);
@@ -658,10 +674,11 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
         const float gx = static_cast<float>(bg.gx);
         if (reject) {
             column_median(up, cur, down, n + 2, col_mid.data());
-            subtract_and_flag(cur, col_mid.data(), ramp.data(), n, row_bg, gx, kr, contrast, out,
-                              flag_row.data());
-            rejected += replace_outliers(up, cur, down, flag_row.data(), ramp.data(), n, row_bg, gx, kr,
-                                         contrast, out, check_sat ? sat : nullptr);
+            const int blocks = subtract_and_flag(cur, col_mid.data(), ramp.data(), n, row_bg, gx, kr,
+                                                 contrast, out, flag_blocks.data());
+            rejected +=
+                replace_outliers(up, cur, down, col_mid.data(), flag_blocks.data(), blocks, ramp.data(), n,
+                                 row_bg, gx, kr, contrast, out, check_sat ? sat : nullptr);
         } else {
             for (int x = 0; x < n; ++x) out[x] = cur[x + 1] - (row_bg + gx * ramp[x]);
         }

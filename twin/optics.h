@@ -74,7 +74,8 @@ private:
 // ln(flux / (photons/s)) - ln(sigma_x / um) - ln(sigma_y / um). -inf-like (-50) without beam.
 double log_power_density(const Beam& beam);
 
-// Inverse of the standard normal CDF (Acklam's rational approximation, |error| < 1.2e-9).
+// Inverse of the standard normal CDF: core's sampling::inverse_normal_cdf, with p outside (0, 1)
+// rejected (InvalidInput) rather than mapped to +-inf, since a twin ray must stay finite.
 double inverse_normal_cdf(double p);
 
 }  // namespace alignd::twin

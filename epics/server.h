@@ -245,6 +245,14 @@ public:
         return *this;
     }
 
+    // Answer a client's searches a second time after its emptied circuit closed, so that libca
+    // does not park the channel on the dying circuit (docs/ca-server.md, "Idle-circuit race").
+    // On by default; off only to measure the race.
+    ServerConfig& rescue_searches(bool on) {
+        rescue_searches_ = on;
+        return *this;
+    }
+
     std::uint16_t port() const { return port_; }
     const std::string& interface() const { return interface_; }
     std::chrono::milliseconds beacon_period() const { return beacon_period_; }
@@ -253,6 +261,7 @@ public:
     std::size_t max_send_queue_bytes() const { return max_send_queue_; }
     std::size_t max_message_bytes() const { return max_message_; }
     std::chrono::milliseconds send_timeout() const { return send_timeout_; }
+    bool rescue_searches() const { return rescue_searches_; }
 
 private:
     std::uint16_t port_ = 5064;
@@ -263,6 +272,7 @@ private:
     std::size_t max_send_queue_ = 256u << 20;
     std::size_t max_message_ = 128u << 20;
     std::chrono::milliseconds send_timeout_{30000};
+    bool rescue_searches_ = true;
 };
 
 struct ServerStats {

@@ -234,6 +234,7 @@ void Circuit::on_create(const wire::Header& h, std::span<const std::uint8_t> pay
     message(wire::cmd::CREATE_CHAN, static_cast<std::uint16_t>(pv->native_type()),
             static_cast<std::uint32_t>(pv->max_count()), ch->cid, ch->sid);
     channels_.emplace(ch->sid, std::move(ch));
+    emptied_ = false;
 }
 
 void Circuit::on_clear(const wire::Header& h) {
@@ -249,6 +250,10 @@ void Circuit::on_clear(const wire::Header& h) {
     message(wire::cmd::CLEAR_CHANNEL, 0, 0, h.p1, h.p2);
     ch->circuit = nullptr;
     channels_.erase(h.p1);
+    if (channels_.empty()) {
+        emptied_ = true;
+        emptied_at_ = std::chrono::steady_clock::now();
+    }
 }
 
 void Circuit::on_read(const wire::Header& h) {
@@ -470,6 +475,10 @@ void Circuit::disconnect_pv(const std::string& canonical) {
         message(wire::cmd::SERVER_DISCONN, 0, 0, ch->cid, 0);
         ch->circuit = nullptr;
         channels_.erase(sid);
+        if (channels_.empty()) {
+            emptied_ = true;
+            emptied_at_ = std::chrono::steady_clock::now();
+        }
     }
 }
 

@@ -58,6 +58,10 @@ public:
     void send_version();
 
     std::size_t channel_count() const { return channels_.size(); }
+    // True when the client's last channel on this circuit was cleared (or disconnected by the
+    // server) and none was created since: libca shuts such a circuit down at once.
+    bool emptied() const { return emptied_ && channels_.empty(); }
+    std::chrono::steady_clock::time_point emptied_at() const { return emptied_at_; }
     std::size_t subscription_count() const { return subs_.size(); }
 
 private:
@@ -119,6 +123,8 @@ private:
     std::unordered_map<std::uint32_t, std::shared_ptr<Subscription>> subs_;
     std::uint32_t next_sid_ = 1;
     bool flow_off_ = false;
+    bool emptied_ = false;
+    std::chrono::steady_clock::time_point emptied_at_{};
     bool healthy_ = true;
     std::string reason_;
 };

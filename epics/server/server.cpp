@@ -18,6 +18,7 @@
 
 #include "epics/server.h"
 #include "epics/server/circuit.h"
+#include "epics/server/search_rescue.h"
 #include "epics/server/udp.h"
 
 namespace alignd::epics {
@@ -103,8 +104,11 @@ struct Server::Impl {
     std::atomic<bool> stopping{false};
     std::thread thread;
 
+    server::SearchRescue rescue;  // I/O thread only
+
     struct Conn {
         Fd fd;
+        std::uint32_t peer_ip = 0;  // network order
         std::shared_ptr<server::Circuit> circuit;
         Clock::time_point last_progress;
         bool want_out = false;
@@ -181,8 +185,9 @@ struct Server::Impl {
                 beacon_interval = std::min(beacon_interval * 2, cfg.beacon_period());
                 next_beacon = now + beacon_interval;
             }
-            const auto wait =
-                std::chrono::duration_cast<std::chrono::milliseconds>(next_beacon - now).count();
+            auto wake = next_beacon;
+            if (const auto r = rescue.next_due()) wake = std::min(wake, *r);
+            const auto wait = std::chrono::duration_cast<std::chrono::milliseconds>(wake - now).count();
             const int n =
                 ::epoll_wait(ep.get(), events, 64, static_cast<int>(std::clamp<long>(wait, 1, 500)));
             for (int i = 0; i < n && !stopping; ++i) {
@@ -199,6 +204,7 @@ struct Server::Impl {
                     if (events[i].events & (EPOLLIN | EPOLLHUP | EPOLLERR)) receive(it->second);
                 }
             }
+            send_rescues();
             flush_all();
         }
     }
@@ -217,10 +223,22 @@ struct Server::Impl {
             const ssize_t n = ::recvfrom(udp.get(), buf.data(), buf.size(), MSG_DONTWAIT,
                                          reinterpret_cast<sockaddr*>(&from), &len);
             if (n <= 0) return;
-            for (const auto& r : server::answer_search({buf.data(), std::size_t(n)}, registry, tcp_port))
-                ::sendto(udp.get(), r.data(), r.size(), MSG_DONTWAIT,
-                         reinterpret_cast<const sockaddr*>(&from), len);
+            const std::span<const std::uint8_t> request(buf.data(), std::size_t(n));
+            if (answer(request, from) && cfg.rescue_searches()) rescue.answered(from, request, Clock::now());
         }
+    }
+
+    // Answers a search datagram; true when some name of it is served here.
+    bool answer(std::span<const std::uint8_t> request, const sockaddr_in& to) {
+        const auto replies = server::answer_search(request, registry, tcp_port);
+        for (const auto& r : replies)
+            ::sendto(udp.get(), r.data(), r.size(), MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&to),
+                     sizeof to);
+        return !replies.empty();
+    }
+
+    void send_rescues() {
+        for (const auto& d : rescue.take_due(Clock::now())) answer(d.request, d.to);
     }
 
     void accept_all() {
@@ -244,6 +262,7 @@ struct Server::Impl {
             lim.max_message = cfg.max_message_bytes();
             lim.tcp_port = tcp_port;
             Conn c;
+            c.peer_ip = from.sin_addr.s_addr;
             c.circuit = std::make_shared<server::Circuit>(notifier, registry, lim, peer);
             c.circuit->send_version();  // rsrv queues its VERSION on accept
             c.last_progress = Clock::now();
@@ -262,6 +281,8 @@ struct Server::Impl {
             spdlog::warn("CA server: dropping client {}: {}", it->second.circuit->peer(), why);
             ++n_dropped;
         }
+        if (it->second.circuit->emptied() && cfg.rescue_searches())
+            rescue.emptied_circuit_closed(it->second.peer_ip, it->second.circuit->emptied_at(), Clock::now());
         ::epoll_ctl(ep.get(), EPOLL_CTL_DEL, fd, nullptr);
         conns.erase(it);
         n_circuits = conns.size();

@@ -17,6 +17,14 @@ struct Channel : Listener {
     std::string name;  // canonical
     SharedPV pv;
     std::uint8_t rights = 0;
+    // Put-callbacks run one at a time per channel, as rsrv's putNotify does: a WRITE_NOTIFY that
+    // arrives while one is in progress waits here (header and payload) until that one completes.
+    bool put_busy = false;
+    struct QueuedPut {
+        wire::Header header;
+        std::vector<std::uint8_t> payload;
+    };
+    std::deque<QueuedPut> queued_puts;
     explicit Channel(SharedPV p) : pv(std::move(p)) {}
 };
 
@@ -34,6 +42,7 @@ namespace {
 constexpr std::size_t kSmall = 64 * 1024;  // replies below this share one queue buffer
 constexpr std::size_t kRxChunk = 256 * 1024;
 constexpr std::size_t kRxMinFree = 64 * 1024;
+constexpr std::size_t kMaxQueuedPuts = 64;  // per channel; more get ECA_PUTCBINPROG
 
 std::string payload_string(std::span<const std::uint8_t> p) {
     const auto* b = reinterpret_cast<const char*>(p.data());
@@ -308,6 +317,12 @@ void Circuit::on_write(const wire::Header& h, std::span<const std::uint8_t> payl
         else
             error(h, ch->cid, status, text);
     };
+    if (notify && ch->put_busy) {
+        if (ch->queued_puts.size() >= kMaxQueuedPuts)
+            return reject(wire::eca::PUTCBINPROG, "too many put-callbacks waiting on " + ch->name);
+        ch->queued_puts.push_back({h, {payload.begin(), payload.end()}});
+        return;
+    }
     if (!(rights(*ch) & 2)) return reject(wire::eca::NOWTACCESS, "write access denied to " + ch->name);
     auto* impl = ch->pv.impl().get();
     Value v;
@@ -328,6 +343,7 @@ void Circuit::on_write(const wire::Header& h, std::span<const std::uint8_t> payl
     s->count = h.count;
     s->command = h.command;
     s->data_type = h.data_type;
+    if (notify) ch->put_busy = true;  // until put_done() for this channel's WRITE_NOTIFY
     PutOperation op(std::move(s));
     const auto handler = impl->put_handler();
     try {
@@ -349,6 +365,13 @@ void Circuit::put_done(std::uint32_t sid, std::uint16_t command, std::uint16_t d
     if (!ch) return;  // channel cleared meanwhile: libca forgot the request too
     if (command == wire::cmd::WRITE_NOTIFY) {
         message(wire::cmd::WRITE_NOTIFY, data_type, count, status, ioid);
+        // The next waiting put-callback starts now; one refused at once lets the next start.
+        ch->put_busy = false;
+        while (!ch->put_busy && !ch->queued_puts.empty()) {
+            auto next = std::move(ch->queued_puts.front());
+            ch->queued_puts.pop_front();
+            on_write(next.header, next.payload);
+        }
     } else if (status != wire::eca::NORMAL) {
         wire::Header req;
         req.command = command;

@@ -23,7 +23,7 @@ inline constexpr std::uint16_t VERSION = 0, EVENT_ADD = 1, EVENT_CANCEL = 2, REA
 namespace eca {
 inline constexpr std::uint32_t NORMAL = 1, ALLOCMEM = 48, TOLARGE = 72, BADTYPE = 114, INTERNAL = 142,
                                GETFAIL = 152, PUTFAIL = 160, BADCOUNT = 176, BADSTR = 186, BADMONID = 242,
-                               NORDACCESS = 368, NOWTACCESS = 376, BADCHID = 410;
+                               NORDACCESS = 368, NOWTACCESS = 376, BADCHID = 410, PUTCBINPROG = 362;
 }
 
 inline constexpr std::uint16_t DOREPLY = 10;

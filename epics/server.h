@@ -136,6 +136,17 @@ struct Access {
     bool operator==(const Access&) const = default;
 };
 
+// Monitor deadbands of a numeric scalar PV, like a record's MDEL and ADEL: a post raises
+// DBE_VALUE only when the value moved by more than `value` since the last DBE_VALUE event, and
+// DBE_LOG (DBE_ARCHIVE) only when it moved by more than `archive` since the last DBE_LOG event.
+// Negative: every post raises the event (the default). 0: every change does, a repeat does not.
+// Arrays and strings always raise both. Alarm changes raise DBE_ALARM whatever the deadbands.
+struct Deadband {
+    double value = -1;
+    double archive = -1;
+    bool operator==(const Deadband&) const = default;
+};
+
 class SharedPV;
 
 // A client's write, handed to the PV's on_put handler. A cheap handle: copy it into a lambda to
@@ -176,18 +187,21 @@ public:
     std::size_t max_count() const;
 
     // Replaces the value (converted to the native type; throws ServerError if it does not fit)
-    // and fires DBE_VALUE|DBE_LOG monitors, plus DBE_ALARM when the alarm changed.
+    // and fires DBE_VALUE|DBE_LOG monitors (subject to the Deadband), plus DBE_ALARM when the
+    // alarm changed.
     void post(Value v);
     void post(Value v, Alarm alarm, Timestamp stamp = std::chrono::system_clock::now());
     void post_alarm(Alarm alarm);   // DBE_ALARM monitors only
     void set_metadata(Metadata m);  // DBE_PROPERTY monitors
     void set_access(Access a);      // connected clients are told their new rights
+    void set_deadband(Deadband d);  // applies from the next post
 
     Value value() const;
     Alarm alarm() const;
     Timestamp timestamp() const;
     Metadata metadata() const;
     Access access() const;
+    Deadband deadband() const;
 
     // Called on the server's I/O thread for each client write the access rules allow. Without
     // a handler a write is posted as is and completed at once. The handler decides: usually it

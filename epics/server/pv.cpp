@@ -153,6 +153,8 @@ SharedPV::SharedPV(NativeType type, std::size_t max_count, Value initial, Metada
     st->value = server::to_native(type, max_count, initial, metadata, "(new)");
     st->stamp = std::chrono::system_clock::now();
     st->meta = std::make_shared<const Metadata>(std::move(metadata));
+    if (max_count == 1 && type != NativeType::String)
+        impl_->last_value_event = impl_->last_log_event = st->value.as_double();
     impl_->state = std::move(st);
 }
 
@@ -171,9 +173,21 @@ void SharedPV::post(Value v) {
 void SharedPV::post(Value v, Alarm alarm, Timestamp stamp) {
     // Convert outside the lock (a frame may be large), then swap under it.
     Value native = server::to_native(impl_->type, impl_->max_count, v, *impl_->snapshot()->meta, "(posted)");
-    std::uint16_t ev = server::DBE_VALUE | server::DBE_LOG;
+    const bool numeric_scalar = impl_->max_count == 1 && impl_->type != NativeType::String;
+    const double x = numeric_scalar ? native.as_double() : 0.0;
+    std::uint16_t ev = 0;
     {
         std::lock_guard lock(impl_->mu);
+        // recGblCheckDeadband: an event when |x - last| is not within the deadband (NaN included).
+        auto outside = [&](std::optional<double>& last, double band) {
+            if (!numeric_scalar || band < 0 || !last || !(std::fabs(x - *last) <= band)) {
+                last = x;
+                return true;
+            }
+            return false;
+        };
+        if (outside(impl_->last_value_event, impl_->deadband.value)) ev |= server::DBE_VALUE;
+        if (outside(impl_->last_log_event, impl_->deadband.archive)) ev |= server::DBE_LOG;
         auto st = std::make_shared<server::PvState>();
         st->value = std::move(native);
         st->alarm = alarm;
@@ -182,7 +196,7 @@ void SharedPV::post(Value v, Alarm alarm, Timestamp stamp) {
         if (!(alarm == impl_->state->alarm)) ev |= server::DBE_ALARM;
         impl_->state = std::move(st);
     }
-    impl_->notify(ev);
+    if (ev) impl_->notify(ev);
 }
 
 void SharedPV::post_alarm(Alarm alarm) {
@@ -213,6 +227,16 @@ void SharedPV::set_access(Access a) {
         impl_->access = std::move(a);
     }
     impl_->notify(server::kAccessChanged);
+}
+
+void SharedPV::set_deadband(Deadband d) {
+    std::lock_guard lock(impl_->mu);
+    impl_->deadband = d;
+}
+
+Deadband SharedPV::deadband() const {
+    std::lock_guard lock(impl_->mu);
+    return impl_->deadband;
 }
 
 Value SharedPV::value() const {

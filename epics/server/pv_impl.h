@@ -3,6 +3,7 @@
 
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 #include "epics/server.h"
@@ -20,6 +21,9 @@ struct SharedPV::Impl {
     Access access;
     std::shared_ptr<const PutHandler> handler;
     std::vector<std::weak_ptr<server::Listener>> listeners;
+    Deadband deadband;
+    // The values last announced with DBE_VALUE and with DBE_LOG (numeric scalars only).
+    std::optional<double> last_value_event, last_log_event;
 
     std::shared_ptr<const server::PvState> snapshot() const {
         std::lock_guard lock(mu);

@@ -11,7 +11,8 @@ void SearchRescue::forget_old(Clock::time_point now) {
 }
 
 void SearchRescue::schedule(const Answered& a, Clock::time_point after) {
-    for (const auto d : kDelays) scheduled_.push_back({{a.from, a.request}, after + d});
+    for (const auto d : kDelays)
+        if (scheduled_.size() < kMaxScheduled) scheduled_.push_back({{a.from, a.request}, after + d});
 }
 
 void SearchRescue::answered(const sockaddr_in& from, std::span<const std::uint8_t> request,
@@ -23,6 +24,7 @@ void SearchRescue::answered(const sockaddr_in& from, std::span<const std::uint8_
                     [&](const Closed& c) { return c.ip == from.sin_addr.s_addr; }))
         schedule(a, now);
     answered_.push_back(std::move(a));
+    if (answered_.size() > kMaxAnswered) answered_.pop_front();
 }
 
 void SearchRescue::emptied_circuit_closed(std::uint32_t ip, Clock::time_point emptied_at,

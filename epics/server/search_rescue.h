@@ -50,6 +50,9 @@ public:
     // milliseconds after the close to forget the circuit; more on a loaded host).
     static constexpr auto kLookAhead = std::chrono::milliseconds(200);
     static constexpr auto kKeep = std::chrono::seconds(2);  // how long answered searches are remembered
+    // Bounds against a search storm: the oldest answered searches are forgotten first, and no
+    // re-answer is scheduled beyond kMaxScheduled.
+    static constexpr std::size_t kMaxAnswered = 4096, kMaxScheduled = 8192;
     // When the answers go out again, after the close (or after the answer, if later).
     static constexpr std::chrono::milliseconds kDelays[2] = {std::chrono::milliseconds(30),
                                                              std::chrono::milliseconds(300)};

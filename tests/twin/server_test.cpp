@@ -240,7 +240,9 @@ TEST_CASE("Continuous mode keeps ArrayCounter_RBV advancing until Acquire goes t
     auto running = twin.pv("cam1:Acquire").put_callback(std::int16_t{1});
     REQUIRE(eventually([&] { return twin.get<std::int32_t>("cam1:ArrayCounter_RBV") >= 3; }));
     CHECK_FALSE(running.done());
-    twin.pv("cam1:Acquire").put_wait(std::int16_t{0}, 5.0);
+    // A plain put stops it: like rsrv, the server runs one put-callback per channel at a time,
+    // so a second put-callback on this channel would wait for the running acquisition.
+    twin.pv("cam1:Acquire").put(std::int16_t{0});
     CHECK(running.wait(5.0));
     const auto n = twin.get<std::int32_t>("cam1:ArrayCounter_RBV");
     std::this_thread::sleep_for(100ms);

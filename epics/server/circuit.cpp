@@ -17,6 +17,14 @@ struct Channel : Listener {
     std::string name;  // canonical
     SharedPV pv;
     std::uint8_t rights = 0;
+    // Put-callbacks run one at a time per channel, as rsrv's putNotify does: a WRITE_NOTIFY that
+    // arrives while one is in progress waits here (header and payload) until that one completes.
+    bool put_busy = false;
+    struct QueuedPut {
+        wire::Header header;
+        std::vector<std::uint8_t> payload;
+    };
+    std::deque<QueuedPut> queued_puts;
     explicit Channel(SharedPV p) : pv(std::move(p)) {}
 };
 
@@ -34,6 +42,7 @@ namespace {
 constexpr std::size_t kSmall = 64 * 1024;  // replies below this share one queue buffer
 constexpr std::size_t kRxChunk = 256 * 1024;
 constexpr std::size_t kRxMinFree = 64 * 1024;
+constexpr std::size_t kMaxQueuedPuts = 64;  // per channel; more get ECA_PUTCBINPROG
 
 std::string payload_string(std::span<const std::uint8_t> p) {
     const auto* b = reinterpret_cast<const char*>(p.data());
@@ -234,6 +243,7 @@ void Circuit::on_create(const wire::Header& h, std::span<const std::uint8_t> pay
     message(wire::cmd::CREATE_CHAN, static_cast<std::uint16_t>(pv->native_type()),
             static_cast<std::uint32_t>(pv->max_count()), ch->cid, ch->sid);
     channels_.emplace(ch->sid, std::move(ch));
+    emptied_ = false;
 }
 
 void Circuit::on_clear(const wire::Header& h) {
@@ -249,6 +259,10 @@ void Circuit::on_clear(const wire::Header& h) {
     message(wire::cmd::CLEAR_CHANNEL, 0, 0, h.p1, h.p2);
     ch->circuit = nullptr;
     channels_.erase(h.p1);
+    if (channels_.empty()) {
+        emptied_ = true;
+        emptied_at_ = std::chrono::steady_clock::now();
+    }
 }
 
 void Circuit::on_read(const wire::Header& h) {
@@ -303,6 +317,12 @@ void Circuit::on_write(const wire::Header& h, std::span<const std::uint8_t> payl
         else
             error(h, ch->cid, status, text);
     };
+    if (notify && ch->put_busy) {
+        if (ch->queued_puts.size() >= kMaxQueuedPuts)
+            return reject(wire::eca::PUTCBINPROG, "too many put-callbacks waiting on " + ch->name);
+        ch->queued_puts.push_back({h, {payload.begin(), payload.end()}});
+        return;
+    }
     if (!(rights(*ch) & 2)) return reject(wire::eca::NOWTACCESS, "write access denied to " + ch->name);
     auto* impl = ch->pv.impl().get();
     Value v;
@@ -323,6 +343,7 @@ void Circuit::on_write(const wire::Header& h, std::span<const std::uint8_t> payl
     s->count = h.count;
     s->command = h.command;
     s->data_type = h.data_type;
+    if (notify) ch->put_busy = true;  // until put_done() for this channel's WRITE_NOTIFY
     PutOperation op(std::move(s));
     const auto handler = impl->put_handler();
     try {
@@ -344,6 +365,13 @@ void Circuit::put_done(std::uint32_t sid, std::uint16_t command, std::uint16_t d
     if (!ch) return;  // channel cleared meanwhile: libca forgot the request too
     if (command == wire::cmd::WRITE_NOTIFY) {
         message(wire::cmd::WRITE_NOTIFY, data_type, count, status, ioid);
+        // The next waiting put-callback starts now; one refused at once lets the next start.
+        ch->put_busy = false;
+        while (!ch->put_busy && !ch->queued_puts.empty()) {
+            auto next = std::move(ch->queued_puts.front());
+            ch->queued_puts.pop_front();
+            on_write(next.header, next.payload);
+        }
     } else if (status != wire::eca::NORMAL) {
         wire::Header req;
         req.command = command;
@@ -470,6 +498,10 @@ void Circuit::disconnect_pv(const std::string& canonical) {
         message(wire::cmd::SERVER_DISCONN, 0, 0, ch->cid, 0);
         ch->circuit = nullptr;
         channels_.erase(sid);
+        if (channels_.empty()) {
+            emptied_ = true;
+            emptied_at_ = std::chrono::steady_clock::now();
+        }
     }
 }
 

@@ -650,7 +650,7 @@ void read_agent(Ctx& ctx, const Node* section, Beamline& b) {
     AgentSettings& a = b.agent;
     Fields f(ctx, *section, "agent",
              {"init", "acquisition", "beta", "batch", "batch_strategy", "kernel", "route", "cost_aware",
-              "trust_region", "refit_every", "stop", "seed", "after"});
+              "trust_region", "refit_every", "fit_restarts", "stop", "seed", "after"});
     std::vector<std::string> active;
     for (const auto& d : b.dofs)
         if (d.active) active.push_back(d.name);
@@ -725,6 +725,7 @@ void read_agent(Ctx& ctx, const Node* section, Beamline& b) {
                   "only; change those or remove cost_aware:");
     a.trust_region = f.boolean("trust_region").value_or(a.trust_region);
     a.refit_every = int(f.integer("refit_every", 1).value_or(1));
+    a.fit_restarts = int(f.integer("fit_restarts", 0).value_or(a.fit_restarts));
     if (const Node* stop = f.get("stop")) {
         if (!stop->is_map()) {
             ctx.error(stop->where, "'stop' in agent must be a mapping like {max_evaluations: 100}, not " +

@@ -137,7 +137,8 @@ struct AgentSettings {
     bool route = true;                                   // order each batch by least move time
     bool cost_aware = false;                             // EI per second of travel
     bool trust_region = false;
-    int refit_every = 1;  // hyperparameters refit at every k-th tell; the others only condition
+    int refit_every = 1;   // hyperparameters refit at every k-th tell; the others only condition
+    int fit_restarts = 1;  // random restarts of each refit besides the warm start (0: warm start only)
     int max_evaluations = 100;
     double wall_clock = 0;    // seconds; 0: no limit
     int plateau_batches = 0;  // 0: no plateau rule

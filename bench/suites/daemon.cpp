@@ -3,7 +3,12 @@
 // and optimizer (the daemon's own accounting, logged at the end of each run), the optimizer's share
 // of the wall time, the result against the twin's known optimum and the daemon's peak resident
 // memory (VmHWM).
-//   alignd-bench daemon [--quick] [--evaluations N]   (N: the long tes8 run, default 1000)
+//   alignd-bench daemon [--quick] [--evaluations N] [--long-only]
+//     N: the long tes8 run's fixed budget (default 1000); --long-only runs that case alone.
+// The long run refits hyperparameters at every kLongRefitEvery-th tell, from the previous fit only
+// (fit_restarts 0): with the example's settings (a refit with a random restart of every GP and of
+// the validity classifier at every tell) one batch costs about a minute at n = 700 and grows as
+// n^3. Every sample still conditions every model; only the hyperparameter search is cheaper.
 #include <unistd.h>
 
 #include <chrono>
@@ -38,7 +43,11 @@ long peak_rss_kib(pid_t pid) {
     return -1;
 }
 
-// One alignment; `budget` > 0 replaces the example's stop rules by a fixed evaluation budget.
+constexpr int kLongRefitEvery = 10;
+constexpr int kLongFitRestarts = 0;
+
+// One alignment; `budget` > 0 replaces the example's stop rules by a fixed evaluation budget and
+// the refit schedule by the long run's (above).
 void align(const std::string& case_name, const std::string& variant, int budget) {
     using namespace std::chrono_literals;
     const std::string examples = daemon::examples_dir();
@@ -50,7 +59,9 @@ void align(const std::string& case_name, const std::string& variant, int budget)
     std::string text = read(examples + "/twin-" + variant + ".yaml");
     if (budget > 0) {
         text = std::regex_replace(text, std::regex(R"(stop: \{[^\n]*\})"),
-                                  "stop: {max_evaluations: " + std::to_string(budget) + "}");
+                                  "stop: {max_evaluations: " + std::to_string(budget) +
+                                      "}\n  refit_every: " + std::to_string(kLongRefitEvery) +
+                                      "\n  fit_restarts: " + std::to_string(kLongFitRestarts));
     }
     const auto config = (dir / (variant + ".yaml")).string();
     std::ofstream(config) << text;
@@ -133,6 +144,8 @@ void align(const std::string& case_name, const std::string& variant, int budget)
         .add("optimizer_s", optimizer)
         .add("optimizer_share", optimizer / run_wall)
         .add("twin_time_scale", 20.0)
+        .add("refit_every", budget > 0 ? kLongRefitEvery : 1)
+        .add("fit_restarts", budget > 0 ? kLongFitRestarts : 1)
         .add("start_fitness", start_fitness)
         .add("final_fitness", final_fitness)
         .add("optimum_fitness", v.optimum_fitness)
@@ -146,8 +159,16 @@ void align(const std::string& case_name, const std::string& variant, int budget)
 
 void bench_daemon(const Args& args) {
     int long_budget = 1000;
-    for (std::size_t i = 0; i + 1 < args.rest.size(); ++i)
-        if (args.rest[i] == "--evaluations") long_budget = std::stoi(args.rest[i + 1]);
+    bool long_only = false;
+    for (std::size_t i = 0; i < args.rest.size(); ++i) {
+        if (args.rest[i] == "--evaluations" && i + 1 < args.rest.size())
+            long_budget = std::stoi(args.rest[i + 1]);
+        if (args.rest[i] == "--long-only") long_only = true;
+    }
+    if (long_only) {
+        align("tes8_" + std::to_string(long_budget), "tes8", long_budget);
+        return;
+    }
     align("kb4", "kb4", 0);
     if (args.quick) return;
     align("tes8", "tes8", 0);

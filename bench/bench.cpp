@@ -1,33 +1,13 @@
 #include "bench/bench.h"
 
+#include "daemon/journal/json.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 
 namespace alignd::bench {
-
-std::string json_escape(std::string_view s) {
-    std::string out;
-    out.reserve(s.size() + 2);
-    for (char c : s) {
-        switch (c) {
-            case '"': out += "\\\""; break;
-            case '\\': out += "\\\\"; break;
-            case '\n': out += "\\n"; break;
-            case '\t': out += "\\t"; break;
-            default:
-                if (static_cast<unsigned char>(c) < 0x20) {
-                    char buf[8];
-                    std::snprintf(buf, sizeof buf, "\\u%04x", c);
-                    out += buf;
-                } else {
-                    out += c;
-                }
-        }
-    }
-    return out;
-}
 
 static std::string number(double v) {
     if (!std::isfinite(v)) return "null";  // JSON has no NaN or infinity
@@ -37,7 +17,7 @@ static std::string number(double v) {
 }
 
 JsonLine::JsonLine(std::string_view suite, std::string_view case_name) {
-    body_ = "\"suite\":\"" + json_escape(suite) + "\",\"case\":\"" + json_escape(case_name) + "\"";
+    body_ = "\"suite\":" + daemon::json_string(suite) + ",\"case\":" + daemon::json_string(case_name);
 }
 
 JsonLine& JsonLine::add(std::string_view key, double value) {
@@ -46,9 +26,11 @@ JsonLine& JsonLine::add(std::string_view key, double value) {
 JsonLine& JsonLine::add(std::string_view key, std::int64_t value) {
     return add_raw(key, std::to_string(value));
 }
-JsonLine& JsonLine::add(std::string_view key, bool value) { return add_raw(key, value ? "true" : "false"); }
+JsonLine& JsonLine::add(std::string_view key, bool value) {
+    return add_raw(key, value ? "true" : "false");
+}
 JsonLine& JsonLine::add(std::string_view key, std::string_view value) {
-    return add_raw(key, "\"" + json_escape(value) + "\"");
+    return add_raw(key, daemon::json_string(value));
 }
 JsonLine& JsonLine::add(std::string_view key, const std::vector<double>& values) {
     std::string a = "[";
@@ -56,12 +38,16 @@ JsonLine& JsonLine::add(std::string_view key, const std::vector<double>& values)
     return add_raw(key, a + "]");
 }
 JsonLine& JsonLine::add_raw(std::string_view key, std::string_view json) {
-    body_ += ",\"" + json_escape(key) + "\":";
+    body_ += "," + daemon::json_string(key) + ":";
     body_ += json;
     return *this;
 }
-std::string JsonLine::str() const { return "{" + body_ + "}"; }
-void JsonLine::print() const { std::cout << str() << std::endl; }
+std::string JsonLine::str() const {
+    return "{" + body_ + "}";
+}
+void JsonLine::print() const {
+    std::cout << str() << std::endl;
+}
 
 double median_seconds(const std::function<void()>& fn, int repeats) {
     std::vector<double> t;

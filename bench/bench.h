@@ -47,8 +47,6 @@ private:
     std::string body_;
 };
 
-std::string json_escape(std::string_view s);
-
 // Wall-clock seconds of fn(), the median over `repeats` runs.
 double median_seconds(const std::function<void()>& fn, int repeats);
 

@@ -915,14 +915,20 @@ LoadOptions LoadOptions::from_env() {
 
 Beamline load_file(const std::string& path, const LoadOptions& options) {
     std::vector<Diagnostic> diagnostics;
-    const auto root = detail::load_tree_file(path, macro_source(options), diagnostics);
-    return finish(root, path, options, diagnostics);
+    std::vector<SourceFile> sources;
+    const auto root = detail::load_tree_file(path, macro_source(options), diagnostics, sources);
+    Beamline b = finish(root, path, options, diagnostics);
+    b.sources = std::move(sources);
+    return b;
 }
 
 Beamline load_text(const std::string& text, const std::string& file, const LoadOptions& options) {
     std::vector<Diagnostic> diagnostics;
-    const auto root = detail::load_tree_text(text, file, macro_source(options), diagnostics);
-    return finish(root, file, options, diagnostics);
+    std::vector<SourceFile> sources;
+    const auto root = detail::load_tree_text(text, file, macro_source(options), diagnostics, sources);
+    Beamline b = finish(root, file, options, diagnostics);
+    b.sources = std::move(sources);
+    return b;
 }
 
 void parse_macro_argument(const std::string& arg, std::map<std::string, std::string>& macros) {

@@ -164,6 +164,8 @@ struct Beamline {
     AgentSettings agent;
     std::string data_dir = "alignd-data";
     std::string file;  // the file it was read from
+    // Every file it was built from, byte for byte: `file` first, then each include: as read.
+    std::vector<SourceFile> sources;
 
     const Dof* dof(const std::string& name) const;
     const Camera* camera(const std::string& name) const;

@@ -15,6 +15,12 @@ struct Location {
     std::string str() const;  // "file:line:column"
 };
 
+// One file a configuration was built from, byte for byte.
+struct SourceFile {
+    std::string path;  // as opened: the path given, or an include: resolved against its including file
+    std::string text;
+};
+
 // One finding of validation: where, what is wrong, and what to do about it (one sentence each).
 struct Diagnostic {
     Location where;

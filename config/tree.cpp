@@ -101,6 +101,7 @@ void merge_into(Node& base, Node over) {
 struct Loader {
     const MacroSource& macros;
     std::vector<Diagnostic>& diagnostics;
+    std::vector<SourceFile>& sources;
     std::vector<std::string> chain;  // canonical paths of the files being read, for cycles
     bool unreadable = false;         // a file could not be read or parsed at all
 
@@ -175,8 +176,9 @@ struct Loader {
         }
         std::stringstream ss;
         ss << in.rdbuf();
+        sources.push_back({path.string(), ss.str()});
         chain.push_back(key);
-        Node n = document(ss.str(), path.string(), path.parent_path());
+        Node n = document(sources.back().text, path.string(), path.parent_path());
         chain.pop_back();
         return n;
     }
@@ -289,16 +291,18 @@ std::string expand_macros(const std::string& text, Location where, bool quoted,
 }
 
 std::optional<Node> load_tree_file(const std::string& path, const MacroSource& macros,
-                                   std::vector<Diagnostic>& diagnostics) {
-    Loader loader{macros, diagnostics, {}};
+                                   std::vector<Diagnostic>& diagnostics, std::vector<SourceFile>& sources) {
+    Loader loader{macros, diagnostics, sources, {}};
     Node tree = loader.file_at(path, path, {path, 0, 0});
     if (loader.unreadable) return std::nullopt;
     return finish(std::move(tree), macros, diagnostics);
 }
 
 std::optional<Node> load_tree_text(const std::string& text, const std::string& file,
-                                   const MacroSource& macros, std::vector<Diagnostic>& diagnostics) {
-    Loader loader{macros, diagnostics, {}};
+                                   const MacroSource& macros, std::vector<Diagnostic>& diagnostics,
+                                   std::vector<SourceFile>& sources) {
+    Loader loader{macros, diagnostics, sources, {}};
+    sources.push_back({file, text});
     Node tree = loader.document(text, file, fs::current_path());
     if (loader.unreadable) return std::nullopt;
     return finish(std::move(tree), macros, diagnostics);

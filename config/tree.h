@@ -43,11 +43,14 @@ struct MacroSource {
 // Reads `path` (or `text`, named `file` in messages), resolves `include:` recursively, merges
 // the included documents and expands macros in every scalar. Problems go to `diagnostics`; empty
 // when a file could not be read or parsed at all (a syntax error, a missing or cyclic include),
-// since checking the schema of a partial document would only add noise.
+// since checking the schema of a partial document would only add noise. `sources` receives every
+// file read, the given one first, then each include: in the order read (a file included twice
+// appears twice).
 std::optional<Node> load_tree_file(const std::string& path, const MacroSource& macros,
-                                   std::vector<Diagnostic>& diagnostics);
+                                   std::vector<Diagnostic>& diagnostics, std::vector<SourceFile>& sources);
 std::optional<Node> load_tree_text(const std::string& text, const std::string& file,
-                                   const MacroSource& macros, std::vector<Diagnostic>& diagnostics);
+                                   const MacroSource& macros, std::vector<Diagnostic>& diagnostics,
+                                   std::vector<SourceFile>& sources);
 
 // Expands ${NAME}, ${NAME=default} and $(NAME) in `text`; `lookup` answers a macro's value.
 // Unknown macros are reported at `where` (the column moved to the macro) and left unexpanded.

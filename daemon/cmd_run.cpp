@@ -13,14 +13,16 @@
 namespace alignd::daemon {
 
 int cmd_run(const std::vector<std::string>& argv) {
-    const Args args(
-        argv, {"config", "data", "port", "log-file", "log-level", "macro", "resume", "max-failed-moves"},
-        {"return-on-stop", "start"});
+    const Args args(argv,
+                    {"config", "data", "port", "log-file", "log-level", "macro", "resume", "max-failed-moves",
+                     "fault-timeout"},
+                    {"return-on-stop", "start"});
     if (args.all("config").empty() || !args.positional().empty()) {
         std::cerr << "usage: alignd run --config FILE|FOLDER [--config ...] [--data DIR] [--port N] "
                      "[--log-file FILE]\n"
                      "                  [--log-level info] [--macro NAME=VALUE] [--resume yes|no]\n"
-                     "                  [--max-failed-moves N] [--return-on-stop] [--start]\n";
+                     "                  [--max-failed-moves N] [--fault-timeout SECONDS] [--return-on-stop]\n"
+                     "                  [--start]\n";
         return 2;
     }
     // Before any thread exists, so that every thread inherits the mask and only the service
@@ -48,6 +50,10 @@ int cmd_run(const std::vector<std::string>& argv) {
     if (resume != "yes" && resume != "no") throw InvalidInput("--resume takes yes or no, not " + resume);
     o.resume = resume == "yes";
     o.max_failed_moves = static_cast<int>(args.number_or("max-failed-moves", 3));
+    o.fault_timeout_s = args.number_or("fault-timeout", 600);
+    if (!(o.fault_timeout_s >= 0))
+        throw InvalidInput("--fault-timeout takes seconds >= 0 (0: wait forever), not " +
+                           args.get_or("fault-timeout", ""));
     o.return_on_stop = args.flag("return-on-stop");
     o.start_at_launch = args.flag("start");
     try {

@@ -3,36 +3,28 @@
 // the twin and the daemon as separate processes like on a beamline.
 #pragma once
 
-#include <sys/types.h>
-
 #include <chrono>
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "daemon/process/child.h"
+
 namespace alignd::daemon {
 
-class ChildProcess {
+class ChildProcess : public process::Child {
 public:
     ChildProcess(std::vector<std::string> argv, const std::map<std::string, std::string>& env,
                  const std::string& log_path);
-    ~ChildProcess();
-    ChildProcess(const ChildProcess&) = delete;
-    ChildProcess& operator=(const ChildProcess&) = delete;
+    ~ChildProcess();  // terminate()
 
-    pid_t pid() const { return pid_; }
-    bool running();
     // SIGTERM, wait up to `grace`, then SIGKILL; returns the exit status (128 + signal if killed).
-    int terminate(std::chrono::milliseconds grace = std::chrono::milliseconds(5000));
+    int terminate(std::chrono::milliseconds grace = std::chrono::milliseconds(5000)) {
+        return Child::terminate(grace);
+    }
     // Waits until the log holds `text` (true) or the child exits or the timeout passes (false).
     bool wait_for_log(const std::string& text, std::chrono::milliseconds timeout);
-    std::string log() const;
-    const std::string& log_path() const { return log_path_; }
-
-private:
-    pid_t pid_ = -1;
-    int status_ = -1;
-    std::string log_path_;
 };
 
 // A loopback port free for TCP and UDP a moment ago.

@@ -1,5 +1,7 @@
 #include "daemon/journal/export.h"
 
+#include "daemon/journal/json.h"
+
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -17,38 +19,6 @@ std::string number(double v) {
 
 std::string json_number(double v) {
     return std::isfinite(v) ? number(v) : "null";
-}
-
-std::string json_string(const std::string& s) {
-    std::string out = "\"";
-    for (char c : s) {
-        switch (c) {
-            case '"':
-                out += "\\\"";
-                break;
-            case '\\':
-                out += "\\\\";
-                break;
-            case '\n':
-                out += "\\n";
-                break;
-            case '\r':
-                out += "\\r";
-                break;
-            case '\t':
-                out += "\\t";
-                break;
-            default:
-                if (static_cast<unsigned char>(c) < 0x20) {
-                    char buf[8];
-                    std::snprintf(buf, sizeof buf, "\\u%04x", c);
-                    out += buf;
-                } else {
-                    out += c;
-                }
-        }
-    }
-    return out + "\"";
 }
 
 // RFC 4180: quote a field that holds a comma, quote or line break.
@@ -122,9 +92,13 @@ std::string export_json(const Journal& journal, std::int64_t run_id) {
     os << "{\"run\":{\"id\":" << run.id << ",\"problem\":" << json_string(run.problem)
        << ",\"config_path\":" << json_string(run.config_path)
        << ",\"config_hash\":" << json_string(run.config_hash)
-       << ",\"config_text\":" << json_string(run.config_text) << ",\"started\":" << json_number(run.started)
-       << ",\"ended\":" << json_number(run.ended) << ",\"status\":" << json_string(run.status)
-       << ",\"message\":" << json_string(run.message) << ",\"dofs\":[";
+       << ",\"config_text\":" << json_string(run.config_text) << ",\"config_files\":[";
+    for (std::size_t i = 0; i < run.config_files.size(); ++i)
+        os << (i ? "," : "") << "{\"path\":" << json_string(run.config_files[i].path)
+           << ",\"text\":" << json_string(run.config_files[i].text) << "}";
+    os << "],\"started\":" << json_number(run.started) << ",\"ended\":" << json_number(run.ended)
+       << ",\"status\":" << json_string(run.status) << ",\"message\":" << json_string(run.message)
+       << ",\"dofs\":[";
     for (std::size_t i = 0; i < run.dofs.size(); ++i)
         os << (i ? "," : "") << "{\"name\":" << json_string(run.dofs[i])
            << ",\"units\":" << json_string(run.units[i]) << ",\"snapshot\":" << json_number(run.snapshot[i])

@@ -20,6 +20,9 @@ CREATE TABLE IF NOT EXISTS run_dofs (
   run_id INTEGER NOT NULL REFERENCES runs(id), idx INTEGER NOT NULL,
   name TEXT NOT NULL, units TEXT NOT NULL, snapshot REAL NOT NULL, lower REAL NOT NULL, upper REAL NOT NULL,
   PRIMARY KEY (run_id, idx));
+CREATE TABLE IF NOT EXISTS run_config_files (
+  run_id INTEGER NOT NULL REFERENCES runs(id), idx INTEGER NOT NULL,
+  path TEXT NOT NULL, text TEXT NOT NULL, PRIMARY KEY (run_id, idx));
 CREATE TABLE IF NOT EXISTS run_objectives (
   run_id INTEGER NOT NULL REFERENCES runs(id), idx INTEGER NOT NULL, name TEXT NOT NULL, PRIMARY KEY (run_id, idx));
 CREATE TABLE IF NOT EXISTS samples (
@@ -166,13 +169,20 @@ void Journal::exec(const char* sql) const {
     }
 }
 
+std::string config_hash(const std::vector<ConfigFile>& files) {
+    std::string framed;
+    for (const auto& f : files) framed += std::to_string(f.text.size()) + "\n" + f.text;
+    return sha256_hex(framed);
+}
+
 std::int64_t Journal::begin_run(RunInfo run) {
     std::lock_guard<std::recursive_mutex> lock(m_);
     if (run.units.size() < run.dofs.size()) run.units.resize(run.dofs.size());
     if (run.snapshot.size() < run.dofs.size()) run.snapshot.resize(run.dofs.size(), 0.0);
     if (run.lower.size() < run.dofs.size()) run.lower.resize(run.dofs.size(), 0.0);
     if (run.upper.size() < run.dofs.size()) run.upper.resize(run.dofs.size(), 1.0);
-    if (run.config_hash.empty()) run.config_hash = sha256_hex(run.config_text);
+    if (run.config_files.empty()) run.config_files.push_back({run.config_path, run.config_text});
+    if (run.config_hash.empty()) run.config_hash = config_hash(run.config_files);
     if (run.started == 0) run.started = unix_now();
     Transaction tx(db_, path_);
     Statement ins(
@@ -194,6 +204,13 @@ std::int64_t Journal::begin_run(RunInfo run) {
             .bind(5, run.snapshot[i])
             .bind(6, run.lower[i])
             .bind(7, run.upper[i])
+            .run();
+    Statement file(db_, "INSERT INTO run_config_files(run_id, idx, path, text) VALUES (?,?,?,?)", path_);
+    for (std::size_t i = 0; i < run.config_files.size(); ++i)
+        file.bind(1, id)
+            .bind(2, static_cast<int>(i))
+            .bind(3, run.config_files[i].path)
+            .bind(4, run.config_files[i].text)
             .run();
     Statement obj(db_, "INSERT INTO run_objectives(run_id, idx, name) VALUES (?,?,?)", path_);
     for (std::size_t i = 0; i < run.objectives.size(); ++i)
@@ -318,7 +335,11 @@ std::vector<RunInfo> Journal::runs() const {
     Statement d(db_, "SELECT name, units, snapshot, lower, upper FROM run_dofs WHERE run_id = ? ORDER BY idx",
                 path_);
     Statement o(db_, "SELECT name FROM run_objectives WHERE run_id = ? ORDER BY idx", path_);
+    Statement f(db_, "SELECT path, text FROM run_config_files WHERE run_id = ? ORDER BY idx", path_);
     for (auto& r : out) {
+        f.bind(1, r.id);
+        while (f.step()) r.config_files.push_back({f.text(0), f.text(1)});
+        f.run();
         d.bind(1, r.id);
         while (d.step()) {
             r.dofs.push_back(d.text(0));

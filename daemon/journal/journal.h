@@ -1,5 +1,5 @@
 // The run journal: one SQLite database per data directory (WAL, one transaction per sample).
-// Everything a run did is here: the exact configuration text and its hash, every sample with
+// Everything a run did is here: the exact text of every configuration file and their hash, every sample with
 // setpoints, readbacks, raw outputs, image statistics, validity and reason, the model's
 // hyperparameters at each refit, state transitions and beam images. A committed sample survives
 // SIGKILL; a resumed run replays its samples from here.
@@ -26,12 +26,26 @@ public:
 
 using Named = std::vector<std::pair<std::string, double>>;
 
+// One file a run's configuration was built from.
+struct ConfigFile {
+    std::string path;
+    std::string text;  // byte for byte
+};
+
+// SHA-256 over every file in order, each framed as its byte length in decimal, a newline and its
+// text: changing, adding or removing any file (an include: included) changes it; moving the
+// folder does not.
+std::string config_hash(const std::vector<ConfigFile>& files);
+
 struct RunInfo {
     std::int64_t id = 0;
     std::string problem;      // the configuration's name (the Config PV's choice)
     std::string config_path;  // where the text was read from
-    std::string config_text;  // byte for byte
-    std::string config_hash;  // SHA-256 of config_text
+    std::string config_text;  // the top-level file, byte for byte
+    // Every file the configuration was built from: the top-level one, then each include: as read.
+    // begin_run() with none given journals {config_path, config_text}.
+    std::vector<ConfigFile> config_files;
+    std::string config_hash;  // config_hash(config_files); computed by begin_run() when empty
     std::vector<std::string> dofs;
     std::vector<std::string> units;
     std::vector<double> snapshot;         // every DOF's readback when Start was written

@@ -222,8 +222,15 @@ std::string render_report(const RunInfo& run, const std::vector<Sample>& samples
     for (const auto& e : events)
         os << "<tr><td>" << when(e.t) << "</td><td>" << html_escape(e.state) << "</td><td>"
            << html_escape(e.message) << "</td></tr>\n";
-    os << "</table>\n<h2>Configuration</h2>\n<pre>" << html_escape(run.config_text)
-       << "</pre>\n</body></html>\n";
+    os << "</table>\n<h2>Configuration</h2>\n";
+    if (run.config_files.size() <= 1) {
+        os << "<pre>" << html_escape(run.config_text) << "</pre>\n";
+    } else {
+        // The top-level file, then every include: it was built from.
+        for (const auto& f : run.config_files)
+            os << "<h3>" << html_escape(f.path) << "</h3>\n<pre>" << html_escape(f.text) << "</pre>\n";
+    }
+    os << "</body></html>\n";
     return os.str();
 }
 

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "config/beamline.h"
-#include "core/imaging/analyzer.h"
 #include "core/error.h"
+#include "core/imaging/analyzer.h"
 #include "epics/camera.h"
 #include "epics/client.h"
 #include "epics/motor.h"

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 namespace alignd::daemon {
 
@@ -30,15 +28,14 @@ ProblemSet load_problems(const std::vector<std::string>& paths,
     for (const auto& [k, v] : macros) options.macros[k] = v;
     ProblemSet out;
     for (const auto& f : files) {
-        std::ifstream in(f);
-        if (!in) throw Error("cannot read configuration " + f);
-        std::stringstream ss;
-        ss << in.rdbuf();
         auto p = std::make_shared<LoadedProblem>();
         p->path = std::filesystem::absolute(f).string();
         p->name = std::filesystem::path(f).stem().string();
-        p->text = ss.str();
         p->beamline = config::load_file(f, options);
+        // The text journaled is the text parsed (read once, by the loader).
+        p->text = p->beamline.sources.front().text;
+        for (const auto& s : p->beamline.sources) p->files.push_back({s.path, s.text});
+        p->hash = config_hash(p->files);
         for (const auto& q : out)
             if (q->name == p->name)
                 throw Error("two configurations are named " + p->name + ": " + q->path + " and " + p->path);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "config/beamline.h"
+#include "daemon/journal/journal.h"
 
 namespace alignd::daemon {
 
@@ -16,6 +17,10 @@ struct LoadedProblem {
     std::string name;  // the file's stem: the Config PV's choice
     std::string path;
     std::string text;  // byte for byte
+    // What a run journals: this file and every include: it was built from, as parsed, and
+    // config_hash() over them.
+    std::vector<ConfigFile> files;
+    std::string hash;
     config::Beamline beamline;
 };
 

@@ -43,6 +43,7 @@ struct Run::Loop {
     int failed_moves = 0;
     bool initial_done = false;
     bool kept_start_image = false;
+    std::string gave_up;  // why the run ended after the fault timeout (names the PV); empty otherwise
     Clock::time_point started = Clock::now();
     double motion_s = 0, acquisition_s = 0, optimizer_s = 0;
 };
@@ -135,13 +136,33 @@ void Run::execute() {
     }
     Instrument& inst = *instrument_;
 
-    // Waits in Fault until every PV is back (or Stop), then re-checks in Connecting.
+    // After settings_.fault_timeout_s in Fault the run ends: the stop flag is raised, every motor
+    // STOPped, and FaultTimeout leads through Stopping to Stopped; L.gave_up says why.
+    const auto fault_timeout = std::chrono::duration<double>(settings_.fault_timeout_s);
+    auto give_up = [&](const std::string& pv, Clock::time_point since) -> bool {
+        if (settings_.fault_timeout_s <= 0 || Clock::now() - since < fault_timeout) return false;
+        L.gave_up = (pv.empty() ? std::string("a PV") : pv) + " still disconnected after " +
+                    fmt(settings_.fault_timeout_s) + " s (fault timeout); the run ends";
+        stop_ = true;
+        inst.stop_all();
+        fire_(Trigger::FaultTimeout, L.gave_up);
+        return true;
+    };
+
+    // Waits in Fault until every PV is back (or Stop, or the fault timeout), then re-checks in
+    // Connecting.
     auto wait_fault = [&](const std::string& pv) -> bool {
         fire_(Trigger::Disconnected, pv + " disconnected; the run waits for it");
+        const auto since = Clock::now();
+        std::string missing = pv;
         for (;;) {
             if (stop_) return false;
             std::this_thread::sleep_for(std::chrono::milliseconds(200));
-            if (!inst.disconnected_pv().empty()) continue;
+            if (const std::string now = inst.disconnected_pv(); !now.empty()) {
+                missing = now;
+                if (give_up(missing, since)) return false;
+                continue;
+            }
             try {
                 fire_(Trigger::Reconnected, pv + " is back; checking every PV");
                 inst.connect();
@@ -152,11 +173,22 @@ void Run::execute() {
                 if (stop_) return false;
                 log_->warn("reconnect: {}", e.what());
                 fire_(Trigger::Disconnected, std::string("still waiting: ") + e.what());
+                if (give_up(missing, since)) return false;
             }
         }
     };
 
+    // Ends a run that gave up in Fault: motors were STOPped by give_up(); Stopped, with the PV named.
+    auto finish_gave_up = [&] {
+        fire_(Trigger::Halted, L.gave_up + "; every motor stopped");
+        if (run_id_ > 0) journal_.end_run(run_id_, "failed", L.gave_up);
+        log_->error("{} [{}Message]", L.gave_up, pvs_.prefix());
+        std::lock_guard<std::mutex> lock(m_);
+        outcome_ = "failed";
+    };
+
     // Connecting: every motor, camera and detector, with its limits.
+    const auto connecting_since = Clock::now();
     for (;;) {
         if (stop_) return;
         try {
@@ -167,10 +199,12 @@ void Run::execute() {
             const std::string pv = inst.disconnected_pv();
             fire_(Trigger::Disconnected, std::string("cannot connect: ") + e.what());
             while (!stop_) {
+                if (give_up(pv.empty() ? e.what() : pv, connecting_since)) return finish_gave_up();
                 std::this_thread::sleep_for(std::chrono::milliseconds(500));
                 if (inst.disconnected_pv().empty() || pv.empty()) break;
             }
             if (stop_) return;
+            if (give_up(pv.empty() ? e.what() : pv, connecting_since)) return finish_gave_up();
             std::this_thread::sleep_for(std::chrono::milliseconds(500));
             fire_(Trigger::Reconnected, "retrying the connection");
         }
@@ -190,7 +224,7 @@ void Run::execute() {
 
     if (settings_.resume_run) {
         const RunInfo info = journal_.run(*settings_.resume_run);
-        if (info.config_text != problem_->text)
+        if (info.config_hash != problem_->hash)
             log_->warn("run {}: the configuration changed since the run began; resuming with the new one",
                        info.id);
         run_id_ = info.id;
@@ -234,6 +268,8 @@ void Run::execute() {
         info.problem = problem_->name;
         info.config_path = problem_->path;
         info.config_text = problem_->text;
+        info.config_files = problem_->files;
+        info.config_hash = problem_->hash;
         info.dofs = dof_names;
         info.units = units;
         info.snapshot = L.snapshot;
@@ -449,6 +485,7 @@ void Run::execute() {
     }
 
     auto finish_stopped = [&] {
+        if (!L.gave_up.empty()) return finish_gave_up();  // no return move: a PV is missing
         if (settings_.return_on_stop && !L.snapshot.empty()) {
             log_->info("returning to the snapshot: {}", point_text(b, L.snapshot));
             try {

@@ -1,7 +1,8 @@
 // One alignment run, on its own thread: snapshot, connect and check, initial samples, the
 // Bayesian loop (routed batches, each sample measured only after verified arrival and journaled
 // before anything else), then the final move (best point, readback-confirmed, or the snapshot).
-// Faults: a disconnected PV holds the run in Fault until it returns; a failed arrival makes that
+// Faults: a disconnected PV holds the run in Fault until it returns (or, after the fault timeout,
+// the run ends: motors STOPped, Stopped, the PV named in the message); a failed arrival makes that
 // sample invalid, and too many stop the run. A resumed run replays its journal through tell().
 #pragma once
 
@@ -31,6 +32,7 @@ struct RunSettings {
     std::filesystem::path data;              // journal folder; reports go to runs/N/
     std::optional<std::int64_t> resume_run;  // continue this interrupted run from the journal
     int max_failed_moves = 3;                // failed arrivals before the run stops
+    double fault_timeout_s = 600;            // seconds in Fault before the run ends; 0: wait forever
     bool return_on_stop = false;             // after Stop, move back to the snapshot
     bool write_report = true;
 };

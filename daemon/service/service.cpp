@@ -191,6 +191,7 @@ private:
         s.data = options_.data;
         s.resume_run = resume;
         s.max_failed_moves = options_.max_failed_moves;
+        s.fault_timeout_s = options_.fault_timeout_s;
         s.return_on_stop = options_.return_on_stop;
         run_.reset();
         run_ = std::make_unique<Run>(

@@ -22,6 +22,7 @@ struct ServiceOptions {
     std::optional<std::uint16_t> port;  // the CA server's port; default from EPICS_CAS_SERVER_PORT
     bool resume = true;                 // continue an interrupted run found in the journal
     int max_failed_moves = 3;
+    double fault_timeout_s = 600;  // a run in Fault longer than this ends (0: waits forever)
     bool return_on_stop = false;
     bool start_at_launch = false;  // behave as if Start had been written once (tests, demo)
 };

@@ -46,6 +46,8 @@ std::string_view name(Trigger t) {
             return "Disconnected";
         case Trigger::Reconnected:
             return "Reconnected";
+        case Trigger::FaultTimeout:
+            return "FaultTimeout";
     }
     return "?";
 }

@@ -38,6 +38,7 @@ enum class Trigger {
     Halted,        // every motor reported stopped (and returned, when configured)
     Disconnected,  // a PV the run needs lost its connection
     Reconnected,   // every PV is back: re-check in Connecting, then continue
+    FaultTimeout,  // a PV stayed disconnected longer than the fault timeout: the run ends
 };
 
 std::string_view name(State s);
@@ -52,7 +53,7 @@ struct Transition {
 
 // The whole behaviour of the daemon, in one table.
 // clang-format off
-inline constexpr std::array<Transition, 20> transitions{{
+inline constexpr std::array<Transition, 21> transitions{{
     // from                 trigger                 to
     {State::Idle,           Trigger::Start,         State::Connecting},
     {State::Converged,      Trigger::Start,         State::Connecting},
@@ -72,6 +73,7 @@ inline constexpr std::array<Transition, 20> transitions{{
     {State::MovingToBest,   Trigger::Stop,          State::Stopping},
     {State::Fault,          Trigger::Reconnected,   State::Connecting},
     {State::Fault,          Trigger::Stop,          State::Stopping},
+    {State::Fault,          Trigger::FaultTimeout,  State::Stopping},
     {State::Stopping,       Trigger::Halted,        State::Stopped},
     {State::Stopping,       Trigger::Disconnected,  State::Stopping},
 }};

@@ -120,6 +120,12 @@ agent:
     // Locations still point into the file each item came from.
     CHECK(b.dofs[0].where.file.find("site.yaml") != std::string::npos);
     CHECK(b.dofs[1].where.file.find("main.yaml") != std::string::npos);
+    // Every file it was built from, byte for byte, the given one first.
+    REQUIRE(b.sources.size() == 2);
+    CHECK(b.sources[0].path == main);
+    CHECK(b.sources[0].text.rfind("include: shared/site.yaml\nbeamline: main name\n", 0) == 0);
+    CHECK(b.sources[1].path.find("site.yaml") != std::string::npos);
+    CHECK(b.sources[1].text.rfind("beamline: shared name\nprefix: \"S:\"\n", 0) == 0);
 }
 
 TEST_CASE("Defaults: limits required by the daemon, optional for ask-tell; agent defaults are core's") {

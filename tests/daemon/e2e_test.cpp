@@ -37,12 +37,13 @@ std::string read(const std::string& path) {
 class Beamline {
 public:
     explicit Beamline(const std::string& variant = "kb4", const std::string& write_hosts = "",
-                      bool folder = false)
+                      bool folder = false, std::vector<std::string> daemon_args = {})
         : dir_(alignd::test::scratch_dir("e2e-" + variant)),
           twin_port_(alignd::test::free_port()),
           daemon_port_(alignd::test::free_port()),
           config_(folder ? dir_ + "/configs/" + variant + ".yaml" : dir_ + "/" + variant + ".yaml"),
-          config_arg_(folder ? dir_ + "/configs" : config_) {
+          config_arg_(folder ? dir_ + "/configs" : config_),
+          daemon_args_(std::move(daemon_args)) {
         // A copy of the example and its site file, so that a test may change what it allows.
         const std::string cdir = std::filesystem::path(config_).parent_path().string();
         std::filesystem::create_directories(cdir + "/site");
@@ -70,10 +71,19 @@ public:
     }
 
     void start_daemon() {
+        std::vector<std::string> argv{alignd::test::binary("daemon/alignd"),
+                                      "run",
+                                      "--config",
+                                      config_arg_,
+                                      "--data",
+                                      dir_,
+                                      "--port",
+                                      std::to_string(daemon_port_),
+                                      "--macro",
+                                      "P=TWIN:"};
+        argv.insert(argv.end(), daemon_args_.begin(), daemon_args_.end());
         daemon_ = std::make_unique<Subprocess>(
-            std::vector<std::string>{alignd::test::binary("daemon/alignd"), "run", "--config", config_arg_,
-                                     "--data", dir_, "--port", std::to_string(daemon_port_), "--macro",
-                                     "P=TWIN:"},
+            argv,
             std::map<std::string, std::string>{{"EPICS_CA_ADDR_LIST", addr(twin_port_)},
                                                {"EPICS_CAS_INTF_ADDR_LIST", "127.0.0.1"},
                                                {"EPICS_CAS_SERVER_PORT", std::to_string(daemon_port_)}},
@@ -130,6 +140,7 @@ private:
     std::string dir_;
     std::uint16_t twin_port_, daemon_port_;
     std::string config_, config_arg_;
+    std::vector<std::string> daemon_args_;
     int daemon_starts_ = 0;
     std::unique_ptr<Subprocess> twin_, daemon_;
     std::unique_ptr<alignd::epics::Context> ctx_;
@@ -276,6 +287,34 @@ TEST_CASE("A PV disconnect holds the run in Fault and the run continues when the
     bl.pv("TWIN:twin:Reconnect").put_wait(std::string("all"), 5.0);
     REQUIRE(bl.wait_until([&] { return bl.state() != "Fault" && bl.evaluations() >= during + 2; }, 120s));
     CHECK((bl.state() == "Sampling" || bl.state() == "Optimizing"));
+}
+
+TEST_CASE(
+    "A PV still disconnected after the fault timeout ends the run in Stopped with every motor stopped and "
+    "the PV named",
+    "[.][e2e]") {
+    Beamline bl("kb4", "", false, {"--fault-timeout", "3"});
+    bl.start();
+    REQUIRE(bl.wait_until([&] { return bl.evaluations() >= 3; }, 120s));
+    bl.pv("TWIN:twin:Disconnect").put_wait(std::string("kbh_trans.RBV"), 5.0);
+    REQUIRE(bl.wait_until([&] { return bl.state() == "Fault"; }, 60s));
+    const auto in_fault = Clock::now();
+    REQUIRE(bl.wait_until([&] { return bl.state() == "Stopped"; }, 60s));
+    CHECK(Clock::now() - in_fault >= 2s);  // not before the timeout (3 s from entering Fault)
+    CHECK_THAT(bl.message(), Catch::Contains("kbh_trans") && Catch::Contains("fault timeout"));
+    for (const char* m : {"kbv_pitch", "kbv_trans", "kbh_pitch"})
+        CHECK(bl.pv(std::string("TWIN:") + m + ".DMOV").get<std::int32_t>() == 1);
+    const int at_stop = bl.evaluations();
+    std::this_thread::sleep_for(1s);
+    CHECK(bl.evaluations() == at_stop);  // nothing moves or measures any more
+    alignd::daemon::Journal j(bl.journal());
+    CHECK(j.run(1).status == "failed");
+    CHECK_THAT(j.run(1).message, Catch::Contains("kbh_trans"));
+    // Once the PV is back the daemon runs again without a restart.
+    bl.pv("TWIN:twin:Reconnect").put_wait(std::string("all"), 5.0);
+    bl.start();
+    REQUIRE(bl.wait_until(
+        [&] { return bl.pv("TWIN:ALIGN:Run").get<std::int32_t>() == 2 && bl.evaluations() >= 2; }, 120s));
 }
 
 TEST_CASE("A write to Start from a host that the configuration does not allow is refused", "[.][e2e]") {

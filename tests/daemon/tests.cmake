@@ -1,3 +1,6 @@
+# The test support's Subprocess is daemon/process's Child (the same fork/exec as alignd demo's).
+target_link_libraries(alignd_test_support PUBLIC alignd_process)
+
 # End-to-end daemon tests (tests/daemon/e2e_test.cpp, hidden from Catch2 discovery by [.]): the
 # twin and the daemon run as separate processes over loopback CA. Each is one CTest entry here,
 # labelled no-sanitizer: under ASan a full alignment takes many minutes.
@@ -7,6 +10,7 @@ set(daemon_e2e_tests
   "After SIGKILL mid-run the restarted daemon resumes without losing a sample"
   "A camera fault mid-run marks samples invalid without ending the run"
   "A PV disconnect holds the run in Fault and the run continues when the PV returns"
+  "A PV still disconnected after the fault timeout ends the run in Stopped with every motor stopped and the PV named"
   "A write to Start from a host that the configuration does not allow is refused"
   "Every PV the generic panel names exists on a running daemon"
   "SIGTERM stops the daemon cleanly with motors stopped and the journal closed"

@@ -75,7 +75,12 @@ TEST_CASE("The journal keeps runs, the exact config, samples, refits, events and
     REQUIRE(j.runs().size() == 1);
     const RunInfo r = j.run(id);
     CHECK(r.config_text == kb_run().config_text);
-    CHECK(r.config_hash == sha256_hex(kb_run().config_text));
+    // A single file: the hash frames its text with its length (config_hash()).
+    REQUIRE(r.config_files.size() == 1);
+    CHECK(r.config_files[0].path == kb_run().config_path);
+    CHECK(r.config_files[0].text == kb_run().config_text);
+    CHECK(r.config_hash ==
+          sha256_hex(std::to_string(kb_run().config_text.size()) + "\n" + kb_run().config_text));
     CHECK(r.dofs == kb_run().dofs);
     CHECK(r.units == kb_run().units);
     CHECK(r.snapshot == kb_run().snapshot);
@@ -175,6 +180,8 @@ TEST_CASE("Export writes one CSV row per sample and JSON holding the run and its
     CHECK_THAT(csv, Catch::Contains("3,0,init,0,no beam: flux below 1000,,"));
     const std::string json = export_json(j, id);
     CHECK_THAT(json, Catch::Contains("\"config_text\":\"beamline: KB\\nprefix: \\\"BL:ALIGN:\\\"\\n\""));
+    CHECK_THAT(json, Catch::Contains(
+                         "\"config_files\":[{\"path\":\"/etc/alignd/kb.yaml\",\"text\":\"beamline: KB\\n"));
     CHECK_THAT(json, Catch::Contains("\"outputs\":{\"flux\":1004,\"sigma_x\":2.5}"));
     CHECK_THAT(json, Catch::Contains("\"fitness\":null"));
 }

@@ -51,3 +51,24 @@ TEST_CASE("A transition runs exit, observer, then entry, and refuses rows the ta
     CHECK_FALSE(sm.try_fire(Trigger::Arrived));
     CHECK(sm.state() == State::Connecting);
 }
+
+TEST_CASE("The fault timeout ends a run only from Fault, through Stopping (motors STOPped) to Stopped") {
+    CHECK(next_state(State::Fault, Trigger::FaultTimeout) == State::Stopping);
+    for (State s : {State::Idle, State::Connecting, State::Sampling, State::Optimizing, State::MovingToBest,
+                    State::Converged, State::Stopping, State::Stopped})
+        CHECK_FALSE(next_state(s, Trigger::FaultTimeout));
+    std::vector<std::string> log;
+    StateMachine sm([&](State, Trigger, State to, const std::string& why) {
+        log.push_back(std::string(name(to)) + ":" + why);
+    });
+    int stops = 0;
+    sm.on_entry(State::Stopping, [&] { ++stops; });
+    sm.fire(Trigger::Start);
+    sm.fire(Trigger::Disconnected, "TWIN:m1.RBV disconnected");
+    sm.fire(Trigger::FaultTimeout, "TWIN:m1.RBV still disconnected after 2 s");
+    sm.fire(Trigger::Halted, "every motor stopped");
+    CHECK(sm.state() == State::Stopped);
+    CHECK(stops == 1);
+    CHECK(log.at(2) == "Stopping:TWIN:m1.RBV still disconnected after 2 s");
+    CHECK(name(Trigger::FaultTimeout) == "FaultTimeout");
+}

@@ -5,20 +5,11 @@
 
 #include "core/error.h"
 #include "core/sampling/normal_base_samples.h"
+#include "twin/radical_inverse.h"
 
 namespace alignd::twin {
 
 namespace {
-
-double radical_inverse(unsigned index, unsigned base) {
-    double inv = 1.0 / base, f = inv, r = 0.0;
-    while (index > 0) {
-        r += f * (index % base);
-        index /= base;
-        f *= inv;
-    }
-    return r;
-}
 
 // Reflection off a mirror in its tangential (deflecting) plane, in the unfolded frame of the
 // design's outgoing axis. The mirror is a thin focusing element (an ideal ellipse at design)

@@ -4,20 +4,11 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "twin/radical_inverse.h"
 
 namespace alignd::twin {
 
 namespace {
-
-double radical_inverse(unsigned index, unsigned base) {
-    double inv = 1.0 / base, f = inv, r = 0.0;
-    while (index > 0) {
-        r += f * (index % base);
-        index /= base;
-        f *= inv;
-    }
-    return r;
-}
 
 constexpr unsigned kPrimes[] = {2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37};
 

@@ -3,7 +3,9 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <random>
+#include <sstream>
 
 namespace alignd::test {
 
@@ -12,6 +14,13 @@ std::string binary(const std::string& relative) {
 }
 std::string source(const std::string& relative) {
     return std::string(ALIGND_SOURCE_DIR) + "/" + relative;
+}
+
+std::string read_file(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
 }
 
 std::string scratch_dir(const std::string& name) {

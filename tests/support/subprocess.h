@@ -28,6 +28,8 @@ public:
 std::string binary(const std::string& relative);
 // Path under the source tree, e.g. source("config/examples/twin-kb4.yaml").
 std::string source(const std::string& relative);
+// The whole file (empty when it cannot be read).
+std::string read_file(const std::string& path);
 // A fresh empty directory under the build tree's test scratch area.
 std::string scratch_dir(const std::string& name);
 

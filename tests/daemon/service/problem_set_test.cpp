@@ -2,7 +2,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "daemon/journal/journal.h"
 #include "daemon/service/problem_set.h"
@@ -13,12 +12,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string read(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
+using alignd::test::read_file;
 
 // The kb4 example with its shared site file, copied so the test can edit the included file.
 std::string copy_kb4(const std::string& dir) {
@@ -41,10 +35,10 @@ TEST_CASE("A run journals the text of every file its configuration includes and 
     REQUIRE(before.size() == 1);
     const LoadedProblem& p = *before.front();
     REQUIRE(p.files.size() == 2);
-    CHECK(p.files[0].text == read(main));
-    CHECK(p.files[1].text == read(site));
+    CHECK(p.files[0].text == read_file(main));
+    CHECK(p.files[1].text == read_file(site));
     CHECK(p.files[1].path.find("twin-common.yaml") != std::string::npos);
-    CHECK(p.text == read(main));
+    CHECK(p.text == read_file(main));
     CHECK(p.hash == config_hash(p.files));
 
     std::int64_t id = 0;
@@ -61,8 +55,8 @@ TEST_CASE("A run journals the text of every file its configuration includes and 
     const Journal j(dir + "/journal.sqlite");
     const RunInfo r = j.run(id);
     REQUIRE(r.config_files.size() == 2);
-    CHECK(r.config_files[0].text == read(main));
-    CHECK(r.config_files[1].text == read(site));
+    CHECK(r.config_files[0].text == read_file(main));
+    CHECK(r.config_files[1].text == read_file(site));
     CHECK(r.config_hash == p.hash);
 
     // Only the included file changes (a comment): the top-level text is the same, the hash is not.

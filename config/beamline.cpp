@@ -650,7 +650,8 @@ void read_agent(Ctx& ctx, const Node* section, Beamline& b) {
     AgentSettings& a = b.agent;
     Fields f(ctx, *section, "agent",
              {"init", "acquisition", "beta", "batch", "batch_strategy", "kernel", "route", "cost_aware",
-              "trust_region", "refit_every", "fit_restarts", "stop", "seed", "after"});
+              "trust_region", "refit_every", "fit_restarts", "raw_candidates", "acquisition_restarts", "stop",
+              "seed", "after"});
     std::vector<std::string> active;
     for (const auto& d : b.dofs)
         if (d.active) active.push_back(d.name);
@@ -726,6 +727,14 @@ void read_agent(Ctx& ctx, const Node* section, Beamline& b) {
     a.trust_region = f.boolean("trust_region").value_or(a.trust_region);
     a.refit_every = int(f.integer("refit_every", 1).value_or(1));
     a.fit_restarts = int(f.integer("fit_restarts", 0).value_or(a.fit_restarts));
+    a.raw_candidates = int(f.integer("raw_candidates", 1).value_or(a.raw_candidates));
+    a.acquisition_restarts = int(f.integer("acquisition_restarts", 1).value_or(a.acquisition_restarts));
+    // The L-BFGS starts are the best raw candidates, so there cannot be more starts than candidates.
+    if (a.acquisition_restarts > a.raw_candidates)
+        ctx.error(
+            (f.get("acquisition_restarts") ? f.get("acquisition_restarts") : f.get("raw_candidates"))->where,
+            "agent.acquisition_restarts (" + std::to_string(a.acquisition_restarts) +
+                ") must not exceed agent.raw_candidates (" + std::to_string(a.raw_candidates) + ")");
     if (const Node* stop = f.get("stop")) {
         if (!stop->is_map()) {
             ctx.error(stop->where, "'stop' in agent must be a mapping like {max_evaluations: 100}, not " +

@@ -136,9 +136,11 @@ struct AgentSettings {
     std::string kernel = "latent";                       // latent, ard, isotropic
     bool route = true;                                   // order each batch by least move time
     bool cost_aware = false;                             // EI per second of travel
-    bool trust_region = true;  // a box around the best point that grows and shrinks, as core's default
-    int refit_every = 1;       // hyperparameters refit at every k-th tell; the others only condition
-    int fit_restarts = 1;      // random restarts of each refit besides the warm start (0: warm start only)
+    bool trust_region = true;   // a box around the best point that grows and shrinks, as core's default
+    int refit_every = 1;        // hyperparameters refit at every k-th tell; the others only condition
+    int fit_restarts = 1;       // random restarts of each refit besides the warm start (0: warm start only)
+    int raw_candidates = 1024;  // quasi-random points scored before gradient ascent, per ask
+    int acquisition_restarts = 8;  // best raw candidates refined by L-BFGS
     int max_evaluations = 100;
     double wall_clock = 0;    // seconds; 0: no limit
     int plateau_batches = 0;  // 0: no plateau rule

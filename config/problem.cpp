@@ -84,6 +84,8 @@ AgentOptions to_agent_options(const Beamline& b, const std::vector<double>& curr
     o.trust_region = a.trust_region;
     o.refit_every = a.refit_every;
     o.fit_restarts = a.fit_restarts;
+    o.raw_candidates = a.raw_candidates;
+    o.restarts = a.acquisition_restarts;
     bool any_step = false;
     for (const auto& d : b.dofs) any_step = any_step || d.max_step.has_value();
     if (any_step) {

@@ -33,6 +33,8 @@ agent:
   kernel: ard
   refit_every: 3
   fit_restarts: 0
+  raw_candidates: 256
+  acquisition_restarts: 4
   stop: {max_evaluations: 40, plateau: {batches: 4, tolerance: 0.05}, exhausted: {batches: 2}, wall_clock: 60}
   seed: 42
 )Y";
@@ -73,6 +75,8 @@ TEST_CASE("to_agent_options maps every agent key and fills inactive DOFs of oper
     CHECK(o.kernel == alignd::KernelTransform::ard);
     CHECK(o.refit_every == 3);
     CHECK(o.fit_restarts == 0);
+    CHECK(o.raw_candidates == 256);
+    CHECK(o.restarts == 4);
     CHECK(o.max_step == std::vector<double>{0.2, 4.0, 1.0});
     CHECK(o.stop.max_evaluations == 40);
     CHECK(o.stop.plateau_batches == 4);

@@ -35,6 +35,8 @@ struct Subscription : Listener {
     bool queued = false;   // a lazy update for it waits in the send queue
     bool pending = false;  // changed while flow control (EVENTS_OFF) was on
     bool cancelled = false;
+    bool sent_any = false;            // the first update always goes out
+    std::uint64_t sent_sequence = 0;  // PvState::sequence of the last update sent
 };
 
 namespace {
@@ -467,6 +469,11 @@ void Circuit::encode_update(Out& o) {
     if (s->cancelled || !ch) return;
     const auto* impl = ch->pv.impl().get();
     const auto st = impl->snapshot();
+    // A post stores its state before it notifies, so an update encoded in between already carries
+    // that state and the notification queues a second update for it: send each state once.
+    if (s->sent_any && st->sequence == s->sent_sequence) return;
+    s->sent_any = true;
+    s->sent_sequence = st->sequence;
     const std::uint32_t n = s->count == 0 ? static_cast<std::uint32_t>(st->value.count()) : s->count;
     const std::size_t padded = wire::align8(dbr::size_n(s->type, n));
     const std::size_t hs = wire::header_size_for(padded, n);

@@ -193,6 +193,7 @@ void SharedPV::post(Value v, Alarm alarm, Timestamp stamp) {
         st->alarm = alarm;
         st->stamp = stamp;
         st->meta = impl_->state->meta;
+        st->sequence = impl_->state->sequence + 1;
         if (!(alarm == impl_->state->alarm)) ev |= server::DBE_ALARM;
         impl_->state = std::move(st);
     }
@@ -203,6 +204,7 @@ void SharedPV::post_alarm(Alarm alarm) {
     {
         std::lock_guard lock(impl_->mu);
         auto st = std::make_shared<server::PvState>(*impl_->state);
+        ++st->sequence;
         st->alarm = alarm;
         st->stamp = std::chrono::system_clock::now();
         impl_->state = std::move(st);
@@ -215,6 +217,7 @@ void SharedPV::set_metadata(Metadata m) {
     {
         std::lock_guard lock(impl_->mu);
         auto st = std::make_shared<server::PvState>(*impl_->state);
+        ++st->sequence;
         st->meta = std::move(meta);
         impl_->state = std::move(st);
     }

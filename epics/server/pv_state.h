@@ -14,6 +14,9 @@ struct PvState {
     Alarm alarm;
     Timestamp stamp;
     std::shared_ptr<const Metadata> meta;
+    // One more for every state a PV stores: an update already sent for a sequence number is not
+    // sent again, however often the notification and the encoder interleave.
+    std::uint64_t sequence = 0;
 };
 
 // The canonical stored form of a value for a PV of `type` with `max_count` elements: scalars

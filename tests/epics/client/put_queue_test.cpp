@@ -8,9 +8,12 @@
 #include <vector>
 
 #include "tests/epics/client/loopback.h"
+#include "tests/support/eventually.h"
 
 using namespace alignd::epics;
 using alignd::test::Loopback;
+
+using alignd::test::eventually;
 
 namespace {
 
@@ -26,16 +29,6 @@ struct Held {
         return ops.at(i);
     }
 };
-
-template <class Pred>
-bool eventually(Pred pred, double seconds = 5.0) {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-    while (!pred()) {
-        if (std::chrono::steady_clock::now() > end) return pred();
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return true;
-}
 
 }  // namespace
 

@@ -10,23 +10,15 @@
 #include <thread>
 
 #include "tests/epics/client/loopback.h"
+#include "tests/support/eventually.h"
 
 using namespace alignd::epics;
 using alignd::test::Loopback;
 namespace srv = alignd::epics;
 
-namespace {
+using alignd::test::eventually;
 
-// Waits (polling) until pred() holds or `seconds` pass; returns pred().
-template <class Pred>
-bool eventually(Pred pred, double seconds = 5.0) {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-    while (!pred()) {
-        if (std::chrono::steady_clock::now() > end) return pred();
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return true;
-}
+namespace {
 
 // Values a monitor delivered, shared with its callback thread.
 template <class T>

@@ -119,14 +119,6 @@ void SharedPV::Impl::attach(const std::shared_ptr<server::Listener>& l) {
     listeners.push_back(l);
 }
 
-void SharedPV::Impl::publish(std::shared_ptr<const server::PvState> next, std::uint16_t events) {
-    {
-        std::lock_guard lock(mu);
-        state = std::move(next);
-    }
-    notify(events);
-}
-
 void SharedPV::Impl::notify(std::uint16_t events) {
     std::vector<std::shared_ptr<server::Listener>> targets;
     {

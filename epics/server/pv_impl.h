@@ -38,8 +38,7 @@ struct SharedPV::Impl {
         return handler;
     }
     void attach(const std::shared_ptr<server::Listener>& l);
-    // Replaces the state and tells every listener whose mask meets `events`.
-    void publish(std::shared_ptr<const server::PvState> next, std::uint16_t events);
+    // Tells every listener whose mask meets `events` (after the caller stored the new state).
     void notify(std::uint16_t events);
 };
 

@@ -161,7 +161,8 @@ struct Control {
 enum class Connection { Connected, Disconnected };
 
 // The pending completion of a put-callback. Its destructor does not wait; the completion (or a
-// disconnect) is still delivered to the optional callback.
+// disconnect) is still delivered to the optional callback. done() and wait() report completion
+// only after that callback has returned.
 class PutCompletion {
 public:
     PutCompletion() = default;

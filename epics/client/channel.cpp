@@ -57,12 +57,8 @@ void pending_callback(event_handler_args args) {
     if (!p) return;
     if (args.status == ca::ECA_NORMAL && args.dbr && p->on_reply)
         p->on_reply(args.type, args.count, args.dbr);
-    {
-        std::lock_guard lk(p->m);
-        p->done = true;
-        p->status = args.status;
-    }
-    p->cv.notify_all();
+    // The caller's callback runs before waiters are released, so that a wait() that returned can
+    // rely on everything the callback did (a waiter reading what the callback wrote was a data race).
     if (p->on_done) {
         try {
             p->on_done(args.status == ca::ECA_NORMAL, ca_message(args.status));
@@ -70,6 +66,12 @@ void pending_callback(event_handler_args args) {
             spdlog::error("CA '{}': completion callback threw: {}", ch->name, e.what());
         }
     }
+    {
+        std::lock_guard lk(p->m);
+        p->done = true;
+        p->status = args.status;
+    }
+    p->cv.notify_all();
 }
 
 ChannelState::ChannelState(std::shared_ptr<ContextState> c, std::string n, Channel::ConnectionCallback cb)

@@ -226,14 +226,33 @@ TEST_CASE("put, put-callback and put_wait write every scalar type") {
     CHECK(str.get<std::string>() == "XF:08BM");
     CHECK_THROWS_AS(str.put(std::string(40, 'x')), alignd::InvalidInput);
 
+    // No lock: wait() returning promises that the callback has returned (a CI run under ASan once
+    // leaked the message when the test read `called` first and left while the callback still ran).
     bool called = false;
     std::string message;
     PutCompletion op = d.put_callback(7.0, [&](bool ok, const std::string& m) {
         called = ok;
         message = m;
     });
-    CHECK(op.wait(5.0));
-    CHECK(eventually([&] { return called; }));
+    REQUIRE(op.wait(5.0));
+    CHECK(called);
+    CHECK(message == "Normal successful completion");
+    CHECK(d.get<double>() == 7.0);
+}
+
+TEST_CASE("wait() on a put-callback returns only after the completion callback has returned") {
+    Loopback lb;
+    lb.server->add("P:slowcb", srv::SharedPV(NativeType::Double, 1, 0.0));
+    Channel ch(lb.ctx, "P:slowcb");
+    ch.wait_connected();
+    std::atomic<bool> returned{false};
+    PutCompletion op = ch.put_callback(1.5, [&](bool, const std::string&) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(300));
+        returned = true;
+    });
+    REQUIRE(op.wait(5.0));
+    CHECK(returned.load());
+    CHECK(op.done());
 }
 
 TEST_CASE("A put-callback that the server completes late is waited for, and one never completed times out") {

@@ -649,9 +649,9 @@ void read_agent(Ctx& ctx, const Node* section, Beamline& b) {
     }
     AgentSettings& a = b.agent;
     Fields f(ctx, *section, "agent",
-             {"init", "acquisition", "beta", "batch", "batch_strategy", "kernel", "route", "cost_aware",
-              "trust_region", "refit_every", "fit_restarts", "raw_candidates", "acquisition_restarts", "stop",
-              "seed", "after"});
+             {"init", "acquisition", "beta", "batch", "batch_strategy", "kernel", "kernel_selection", "route",
+              "cost_aware", "trust_region", "refit_every", "fit_restarts", "raw_candidates",
+              "acquisition_restarts", "stop", "seed", "after"});
     std::vector<std::string> active;
     for (const auto& d : b.dofs)
         if (d.active) active.push_back(d.name);
@@ -718,6 +718,11 @@ void read_agent(Ctx& ctx, const Node* section, Beamline& b) {
     if (auto s = f.choice("batch_strategy", {"joint", "sequential_greedy", "kriging_believer"}))
         a.batch_strategy = *s;
     if (auto k = f.choice("kernel", {"latent", "ard", "isotropic"})) a.kernel = *k;
+    a.kernel_selection = f.boolean("kernel_selection").value_or(a.kernel_selection);
+    if (f.has("kernel_selection") && a.kernel != "latent")
+        ctx.error(
+            f.get("kernel_selection")->where,
+            "'kernel_selection' in agent applies to kernel: latent only; remove it or set kernel: latent");
     a.route = f.boolean("route").value_or(a.route);
     a.cost_aware = f.boolean("cost_aware").value_or(a.cost_aware);
     if (a.cost_aware && (a.batch > 1 || (a.acquisition != "ei" && a.acquisition != "logei")))

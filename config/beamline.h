@@ -134,6 +134,7 @@ struct AgentSettings {
     int batch = 1;                                       // points per ask
     std::string batch_strategy = "joint";                // joint, sequential_greedy, kriging_believer
     std::string kernel = "latent";                       // latent, ard, isotropic
+    bool kernel_selection = true;                        // latent: also fit S = 0, keep the better predictor
     bool route = true;                                   // order each batch by least move time
     bool cost_aware = false;                             // EI per second of travel
     bool trust_region = true;   // a box around the best point that grows and shrinks, as core's default

@@ -79,6 +79,7 @@ AgentOptions to_agent_options(const Beamline& b, const std::vector<double>& curr
     o.kernel = a.kernel == "ard"         ? KernelTransform::ard
                : a.kernel == "isotropic" ? KernelTransform::isotropic
                                          : KernelTransform::latent;
+    o.kernel_selection = a.kernel_selection;
     o.route = a.route;
     o.cost_aware = a.cost_aware;
     o.trust_region = a.trust_region;

@@ -62,6 +62,10 @@ std::vector<Method> all_methods() {
     ard.name = "alignd-ard";
     ard.options.kernel = KernelTransform::ard;
     m.push_back(ard);
+    Method latent_only = def;
+    latent_only.name = "alignd-latent-only";
+    latent_only.options.kernel_selection = false;
+    m.push_back(latent_only);
     Method single = def;
     single.name = "alignd-single";
     single.options.composite = false;

@@ -145,6 +145,12 @@ struct Agent::Impl {
     // the fitness (single output); one per constraint; the validity classifier.
     std::vector<GPPtr> fitness_gps;
     std::vector<GPPtr> constraint_gps;
+    // With kernel_selection: each latent GP's S = 0 restriction (ARD), fitted beside it; the slot
+    // in fitness_gps / constraint_gps holds whichever predicts better.
+    struct KernelPair {
+        GPPtr latent, ard;
+    };
+    std::vector<KernelPair> fitness_pairs, constraint_pairs;
     std::unique_ptr<classifier::DirichletClassifier> classifier;
     bool models_ready = false;
     int tells = 0;
@@ -260,8 +266,36 @@ struct Agent::Impl {
         return g;
     }
 
+    // Fits the latent GP and its S = 0 restriction and keeps the one with the higher leave-one-out
+    // log predictive probability (Rasmussen and Williams Eq. 5.10-5.12). The MAP fit of d(d-1)/2
+    // rotations to a dozen points always raises the marginal likelihood, so the likelihood cannot
+    // judge them; the held-out predictions can. A tie keeps the simpler ARD kernel.
+    void train_selected(KernelPair& pair, GPPtr& chosen, const std::vector<Eigen::RowVectorXd>& xs,
+                        const std::vector<double>& ys, bool refit) {
+        const gp::GPOptions lat = gp_options();
+        if (!opt.kernel_selection || lat.kernel.transform != kernel::TransformKind::latent) {
+            train(chosen, xs, ys, refit, lat);
+            return;
+        }
+        if (xs.empty()) return;
+        gp::GPOptions ard = lat;
+        ard.kernel.transform = kernel::TransformKind::ard;
+        ard.kernel.latent_groups.clear();
+        const std::size_t from = refit_pending.size();
+        train(pair.latent, xs, ys, refit, lat);
+        train(pair.ard, xs, ys, refit, ard);
+        const double loo_latent = pair.latent->leave_one_out_log_predictive();
+        const double loo_ard = pair.ard->leave_one_out_log_predictive();
+        const bool latent_wins = loo_latent > loo_ard;
+        chosen = latent_wins ? pair.latent : pair.ard;
+        // Report the model in use only.
+        if (refit_pending.size() == from + 2)
+            refit_pending.erase(refit_pending.begin() +
+                                static_cast<std::ptrdiff_t>(from + (latent_wins ? 1 : 0)));
+    }
+
     void train(GPPtr& model, const std::vector<Eigen::RowVectorXd>& xs, const std::vector<double>& ys,
-               bool refit) {
+               bool refit, const gp::GPOptions& options) {
         if (xs.empty()) return;
         Eigen::MatrixXd X(static_cast<Eigen::Index>(xs.size()), da);
         Eigen::VectorXd y(static_cast<Eigen::Index>(ys.size()));
@@ -270,7 +304,7 @@ struct Agent::Impl {
             y(static_cast<Eigen::Index>(i)) = ys[i];
         }
         const bool fresh = !model;
-        if (fresh) model = std::make_shared<gp::GaussianProcess>(da, gp_options());
+        if (fresh) model = std::make_shared<gp::GaussianProcess>(da, options);
         model->set_data(X, y);
         if (fresh || refit) {
             gp::FitOptions fo;
@@ -325,23 +359,26 @@ struct Agent::Impl {
         };
         if (opt.composite) {
             fitness_gps.resize(fit_objs.size());
+            fitness_pairs.resize(fit_objs.size());
             for (std::size_t k = 0; k < fit_objs.size(); ++k) {
                 auto [xs, ys] = collect(output(fit_objs[k]));
                 const std::size_t from = refit_pending.size();
-                train(fitness_gps[k], xs, ys, refit);
+                train_selected(fitness_pairs[k], fitness_gps[k], xs, ys, refit);
                 name_pending(from, problem.objectives[fit_objs[k]].name);
             }
         } else {
             fitness_gps.resize(1);
+            fitness_pairs.resize(1);
             auto [xs, ys] = collect([](const HistoryEntry& h) { return h.fitness; });
-            train(fitness_gps[0], xs, ys, refit);
+            train_selected(fitness_pairs[0], fitness_gps[0], xs, ys, refit);
             name_pending(0, "fitness");
         }
         constraint_gps.resize(con_objs.size());
+        constraint_pairs.resize(con_objs.size());
         for (std::size_t k = 0; k < con_objs.size(); ++k) {
             auto [xs, ys] = collect(output(con_objs[k]));
             const std::size_t from = refit_pending.size();
-            train(constraint_gps[k], xs, ys, refit);
+            train_selected(constraint_pairs[k], constraint_gps[k], xs, ys, refit);
             name_pending(from, problem.objectives[con_objs[k]].name);
         }
         models_ready =

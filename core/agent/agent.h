@@ -90,6 +90,10 @@ struct AgentOptions {
 
     // Models.
     KernelTransform kernel = KernelTransform::latent;
+    // With the latent kernel: also fit each GP's S = 0 restriction (ARD) and use, per output and
+    // refit, the one with the better leave-one-out prediction, so that rotations are learned only
+    // where the data support them (docs/agent.md).
+    bool kernel_selection = true;
     bool composite = true;  // one GP per output; false models the fitness directly (single output)
     int refit_every = 1;    // hyperparameters refit (warm start) at every k-th tell; others only condition
     int fit_restarts = 1;   // random restarts of each hyperparameter fit besides the warm start

@@ -361,6 +361,22 @@ double GaussianProcess::log_marginal_likelihood() const {
     return -0.5 * fit_term - L_.diagonal().array().log().sum() - 0.5 * static_cast<double>(n) * kLogTwoPi;
 }
 
+double GaussianProcess::leave_one_out_log_predictive() const {
+    const Eigen::Index n = X_.rows();
+    if (n == 0) return 0.0;
+    // Rasmussen and Williams Eqs. 5.10-5.12: with K the noisy kernel matrix and alpha = K^-1 (y - m),
+    // mu_i - y_i = -alpha_i / [K^-1]_ii and sigma_i^2 = 1 / [K^-1]_ii, all from one factorization.
+    const Eigen::MatrixXd Linv = L_.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(n, n));
+    const Eigen::VectorXd kinv_diag = Linv.colwise().squaredNorm().transpose();
+    double total = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+        const double var = 1.0 / kinv_diag(i);
+        const double r = alpha_(i) * var;  // y_i - mu_i
+        total += -0.5 * std::log(var) - r * r / (2.0 * var) - 0.5 * kLogTwoPi;
+    }
+    return total;
+}
+
 Eigen::VectorXd GaussianProcess::log_marginal_likelihood_gradient() const {
     Workspace ws;
     kernel::Kernel k = kernel_;

@@ -64,6 +64,10 @@ public:
     // gradient in the hyperparameter vector (Eq. 5.9).
     double log_marginal_likelihood() const;
     Eigen::VectorXd log_marginal_likelihood_gradient() const;
+    // Leave-one-out log predictive probability sum_i log p(y_i | X, y_-i, theta) of the standardized
+    // targets at the current hyperparameters (Rasmussen and Williams Eq. 5.10-5.12), for comparing
+    // fitted models of different flexibility on the same data.
+    double leave_one_out_log_predictive() const;
     // log p(theta) and the penalized objective, each optionally with the gradient.
     double log_prior(Eigen::VectorXd* gradient = nullptr) const;
     double objective(Eigen::VectorXd* gradient = nullptr) const;

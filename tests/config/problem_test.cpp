@@ -63,6 +63,19 @@ TEST_CASE("to_problem carries DOFs and objectives; interval bounds move to trans
     CHECK(p.objectives[2].upper == Approx(std::log(100.0)));
 }
 
+TEST_CASE("agent.kernel_selection maps to the agent and defaults to on for the latent kernel") {
+    std::string text = kText;
+    const std::string ard = "kernel: ard";
+    text.replace(text.find(ard), ard.size(), "kernel: latent");
+    const alignd::AgentOptions on = to_agent_options(load_text(text, "p.yaml", ask_tell()), {0.0, 2.0, 0.25});
+    CHECK(on.kernel == alignd::KernelTransform::latent);
+    CHECK(on.kernel_selection);
+    text.replace(text.find("kernel: latent"), 14, "kernel: latent\n  kernel_selection: false");
+    const alignd::AgentOptions off =
+        to_agent_options(load_text(text, "p.yaml", ask_tell()), {0.0, 2.0, 0.25});
+    CHECK_FALSE(off.kernel_selection);
+}
+
 TEST_CASE("to_agent_options maps every agent key and fills inactive DOFs of operator points") {
     const Beamline b = load_text(kText, "p.yaml", ask_tell());
     const alignd::AgentOptions o = to_agent_options(b, {0.0, 2.0, 0.25});

@@ -359,6 +359,7 @@ TEST_CASE("last_refit reports finite, named hyperparameters that change at each 
     AgentOptions o;
     o.initial_points = 4;
     o.seed = 11;
+    o.kernel_selection = false;  // one kernel throughout, so the names stay (selection: below)
     Agent agent(quadratic_problem(), o, {0.0, 0.0});
     CHECK(agent.last_refit().count == 0);
     CHECK(agent.last_refit().models.empty());
@@ -438,4 +439,42 @@ TEST_CASE("Cost-aware EI in the agent trades improvement for travel time and sti
                              << ", " << best[1]);
     CHECK(seconds[1] < 0.7 * seconds[0]);
     CHECK(best[1] > -0.05);  // still close to the optimum (0 at (0.3, -0.2)) after 20 evaluations
+}
+
+namespace {
+// A narrow ridge along the diagonal x = y: coupled DOFs, which only a rotated kernel models well.
+double diagonal_ridge(const std::vector<double>& x) {
+    const double u = (x[0] - x[1]) / std::sqrt(2.0), v = (x[0] + x[1]) / std::sqrt(2.0);
+    return -(u * u) / 0.02 - 0.5 * v * v;
+}
+// Separable, one short and one long lengthscale along the axes: nothing for a rotation to find.
+double axis_aligned(const std::vector<double>& x) {
+    return std::cos(3.0 * x[0]) + 0.3 * x[1];
+}
+
+bool has_skew(const ModelHyperparameters& m) {
+    for (const auto& n : m.names)
+        if (n.rfind("skew", 0) == 0) return true;
+    return false;
+}
+
+ModelHyperparameters model_after(double (*f)(const std::vector<double>&), int n, bool selection) {
+    AgentOptions o;
+    o.initial_points = n;
+    o.seed = 5;
+    o.kernel_selection = selection;
+    Agent agent(quadratic_problem(), o, {0.0, 0.0});
+    run(agent, n, 1, f);
+    REQUIRE(agent.last_refit().models.size() == 1);
+    return agent.last_refit().models[0];
+}
+}  // namespace
+
+TEST_CASE("Kernel selection keeps the rotations where the DOFs are coupled and drops them where not") {
+    // The same designs; the selection compares the fitted latent GP with its S = 0 restriction by
+    // leave-one-out prediction.
+    CHECK(has_skew(model_after(diagonal_ridge, 24, true)));
+    CHECK_FALSE(has_skew(model_after(axis_aligned, 24, true)));
+    // Without selection the latent kernel is always used.
+    CHECK(has_skew(model_after(axis_aligned, 24, false)));
 }

@@ -254,3 +254,40 @@ TEST_CASE("Input normalizer maps DOF bounds onto the unit cube and back") {
     CHECK((norm.from_unit(u) - raw).norm() < 1e-14);
     CHECK_THROWS_AS(gp::InputNormalizer(Eigen::Vector2d(0, 1), Eigen::Vector2d(1, 1)), InvalidInput);
 }
+
+TEST_CASE("The leave-one-out log predictive probability equals refitting-free conditioning on n - 1 points") {
+    const Eigen::MatrixXd X = sampling::sobol(15, 2, 4);
+    const Eigen::VectorXd y = f(X);
+    gp::GaussianProcess model(2);
+    model.set_data(X, y);
+    model.fit();
+    const kernel::Kernel& kern = model.kernel();
+    auto gram = [&](const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
+        Eigen::MatrixXd K;
+        kern.gram(kern.transform_inputs(A), kern.transform_inputs(B), K);
+        return K;
+    };
+    double expected = 0.0;
+    for (Eigen::Index i = 0; i < X.rows(); ++i) {
+        // The same hyperparameters and standardization on the other 14 points, conditioned by hand.
+        Eigen::MatrixXd Xr(X.rows() - 1, 2);
+        Eigen::VectorXd yr(X.rows() - 1);
+        for (Eigen::Index j = 0, r = 0; j < X.rows(); ++j)
+            if (j != i) {
+                Xr.row(r) = X.row(j);
+                yr(r++) = y(j);
+            }
+        const Eigen::VectorXd ys = (yr.array() - model.output_offset()) / model.output_scale();
+        const double m = model.mean_constant();
+        Eigen::MatrixXd K = gram(Xr, Xr);
+        K.diagonal().array() += model.noise() + model.jitter();
+        const Eigen::LLT<Eigen::MatrixXd> llt(K);
+        const Eigen::VectorXd k = gram(Xr, X.row(i)).col(0);
+        const double mu = m + k.dot(llt.solve((ys.array() - m).matrix()));
+        const double var =
+            gram(X.row(i), X.row(i))(0, 0) + model.noise() + model.jitter() - k.dot(llt.solve(k));
+        const double yi = (y(i) - model.output_offset()) / model.output_scale();
+        expected += -0.5 * std::log(2.0 * std::numbers::pi * var) - (yi - mu) * (yi - mu) / (2.0 * var);
+    }
+    CHECK(model.leave_one_out_log_predictive() == Approx(expected).epsilon(1e-8));
+}

@@ -205,6 +205,8 @@ private:
 // current element count).
 class Channel {
 public:
+    // Runs on the libca thread just after connected() changed, so it sees the new state (and a
+    // thread woken by wait_connected() may run before it returns).
     using ConnectionCallback = std::function<void(Connection)>;
 
     Channel(const Context& ctx, std::string name, ConnectionCallback on_connection = {});

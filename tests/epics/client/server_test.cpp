@@ -392,17 +392,19 @@ TEST_CASE("A channel drops when its server stops and reconnects by itself when i
     Collected<double> got;
     Subscription sub = ch.subscribe<double>([&](const Timed<double>& v) { got.add(v); });
     REQUIRE(eventually([&] { return got.size() >= 1; }));
-    CHECK(ups == 1);
+    // The connection callback runs on the libca thread just after connected() changes (so that it
+    // sees the new state): the counts are polled, not read once.
+    CHECK(eventually([&] { return ups == 1; }));
 
     lb.restart_server();
     REQUIRE(eventually([&] { return !ch.connected(); }, 10.0));
-    CHECK(downs == 1);
+    CHECK(eventually([&] { return downs == 1; }));
     CHECK_THROWS_AS(ch.get<double>(0.2), CaError);
 
     lb.start_server();  // a new server object on the same port
     serve(2.0);
     ch.wait_connected(60.0);  // libca backs off its searches: roughly twice the outage
-    CHECK(ups == 2);
+    CHECK(eventually([&] { return ups == 2; }));
     CHECK(ch.get<double>() == 2.0);
     // libca re-installs the subscription on the new circuit.
     REQUIRE(eventually([&] { return got.last().value == 2.0; }));

@@ -14,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
@@ -205,6 +206,96 @@ int count_set(const std::uint8_t* __restrict flags, int n) {
     return count;
 }
 
+// The candidate pre-filter on raw integer rows (uint8, uint16 mono frames without a dark frame,
+// whose values are exact in float). Both outlier tests of candidate_margin need
+// up = v - lo > kr (hot) or down = hi - v > kr (dead), lo and hi the smallest and largest of the
+// three column medians; for integers up > kr iff up > floor(kr). So a block of pixels none of
+// which passes this integer test holds no candidate, and the float bound and the exact test run
+// only in the blocks it lists (a superset: the replaced set is the same). Min/max networks on 32
+// bytes of lanes (16 uint16 or 32 uint8) per operation, med3 = max(min(a, b), min(max(a, b), c)).
+// Writes the column medians (mid[X] of column X - 1, edges replicated) and the first pixel of
+// every flagged block of 32 / sizeof(T) pixels; returns how many.
+template <class T>
+struct Lanes {
+    typedef T type __attribute__((vector_size(32)));
+    static constexpr int count = 32 / sizeof(T);
+};
+
+template <class T>
+[[gnu::always_inline]] inline int prefilter_body(const T* __restrict up, const T* __restrict cur,
+                                                 const T* __restrict down, int n, T kr, T* __restrict mid,
+                                                 int* blocks) {
+    using V = typename Lanes<T>::type;
+    constexpr int L = Lanes<T>::count;
+    // Loads by memcpy into locals: no function returns a 32-byte vector (that would change the
+    // ABI of the portable build).
+#define ALIGND_LOAD(var, ptr) \
+    V var;                    \
+    std::memcpy(&var, ptr, sizeof var)
+    int x = 0;
+    for (; x + L <= n; x += L) {
+        ALIGND_LOAD(a, up + x);
+        ALIGND_LOAD(b, cur + x);
+        ALIGND_LOAD(c, down + x);
+        const V l = a < b ? a : b, h = a < b ? b : a;
+        const V hc = h < c ? h : c;
+        const V m = l < hc ? hc : l;
+        std::memcpy(mid + 1 + x, &m, sizeof m);
+    }
+    for (; x < n; ++x) {
+        const T a = up[x], b = cur[x], c = down[x];
+        mid[1 + x] = std::max(std::min(a, b), std::min(std::max(a, b), c));
+    }
+    mid[0] = mid[1];
+    mid[n + 1] = mid[n];
+    V k;
+    for (int i = 0; i < L; ++i) k[i] = kr;
+    int count = 0;
+    x = 0;
+    for (; x + L <= n; x += L) {
+        ALIGND_LOAD(m0, mid + x);
+        ALIGND_LOAD(m1, mid + x + 1);
+        ALIGND_LOAD(m2, mid + x + 2);
+        ALIGND_LOAD(v, cur + x);
+        const V lo01 = m0 < m1 ? m0 : m1, hi01 = m0 < m1 ? m1 : m0;
+        const V lo = lo01 < m2 ? lo01 : m2, hi = hi01 < m2 ? m2 : hi01;
+        const auto flag = ((v > lo) & ((v - lo) > k)) | ((hi > v) & ((hi - v) > k));
+        std::uint64_t word[4];
+        static_assert(sizeof flag == sizeof word);
+        std::memcpy(word, &flag, sizeof word);
+        if (word[0] | word[1] | word[2] | word[3]) blocks[count++] = x;
+    }
+    bool tail = false;
+    for (int t = x; t < n; ++t) {
+        const T lo = std::min(mid[t], std::min(mid[t + 1], mid[t + 2]));
+        const T hi = std::max(mid[t], std::max(mid[t + 1], mid[t + 2]));
+        const T v = cur[t];
+        tail = tail || (v > lo && static_cast<T>(v - lo) > kr) || (hi > v && static_cast<T>(hi - v) > kr);
+    }
+    if (tail) blocks[count++] = x;
+    return count;
+#undef ALIGND_LOAD
+}
+
+template <class T>
+using Prefilter = int (*)(const T*, const T*, const T*, int, T, T*, int*);
+
+template <class T>
+int prefilter_portable(const T* up, const T* cur, const T* down, int n, T kr, T* mid, int* blocks) {
+    return prefilter_body<T>(up, cur, down, n, kr, mid, blocks);
+}
+
+#if defined(__x86_64__) || defined(__i386__)
+#define ALIGND_IMAGING_AVX2 1
+// The same source compiled for AVX2 (selected at run time in the Analyzer): integer min/max,
+// compare and convert on 256-bit registers; no FMA, so float results are bit-identical.
+template <class T>
+__attribute__((target("avx2"))) int prefilter_avx2(const T* up, const T* cur, const T* down, int n, T kr,
+                                                   T* mid, int* blocks) {
+    return prefilter_body<T>(up, cur, down, n, kr, mid, blocks);
+}
+#endif
+
 // Background b(x, y) = level + gx (x - xc) + gy (y - yc) in ROI-local coordinates.
 struct Plane {
     double level = 0, gx = 0, gy = 0, xc = 0, yc = 0;
@@ -229,11 +320,41 @@ struct Analyzer::Impl {
     int dark_w = 0, dark_h = 0;
 
     // Working buffers, sized on the first frame of a given ROI and reused after.
-    std::vector<float> work;                  // ROI, background-subtracted, bad pixels replaced
-    std::vector<float> ring[3];               // raw - dark rows, padded by one pixel each side
-    std::vector<std::uint8_t> sat_ring[3];    // raw >= saturation level
-    std::vector<float> col_mid;               // column medians of the 3x3 neighbourhood
-    std::vector<int> flag_blocks;             // blocks of eight pixels of the row holding a candidate
+    std::vector<float> work;                // ROI, background-subtracted, bad pixels replaced
+    std::vector<float> ring[3];             // raw - dark rows, padded by one pixel each side
+    std::vector<std::uint8_t> sat_ring[3];  // raw >= saturation level
+    std::vector<float> col_mid;             // column medians of the 3x3 neighbourhood
+    std::vector<int> flag_blocks;           // blocks of eight pixels of the row holding a candidate
+    std::vector<int> int_blocks;            // blocks of the integer pre-filter holding a candidate
+    std::vector<std::uint16_t> mid16;       // integer column medians (uint16 frames)
+    std::vector<std::uint8_t> mid8;         // integer column medians (uint8 frames)
+    Prefilter<std::uint16_t> prefilter16 = &prefilter_portable<std::uint16_t>;
+    Prefilter<std::uint8_t> prefilter8 = &prefilter_portable<std::uint8_t>;
+
+    void select_kernels(Analyzer::Kernels k) {
+        prefilter16 = &prefilter_portable<std::uint16_t>;
+        prefilter8 = &prefilter_portable<std::uint8_t>;
+#ifdef ALIGND_IMAGING_AVX2
+        if (k == Analyzer::Kernels::best && __builtin_cpu_supports("avx2")) {
+            prefilter16 = &prefilter_avx2<std::uint16_t>;
+            prefilter8 = &prefilter_avx2<std::uint8_t>;
+        }
+#else
+        (void)k;
+#endif
+    }
+    template <class T>
+    int prefilter_row(int y, int yu, int yd, T kr, int* blocks) {
+        const T* base = static_cast<const T*>(frame->data);
+        auto row = [&](int yy) {
+            return base + static_cast<std::size_t>(ry + yy) * static_cast<std::size_t>(frame->width) +
+                   static_cast<std::size_t>(rx);
+        };
+        if constexpr (sizeof(T) == 2)
+            return prefilter16(row(yu), row(y), row(yd), n, kr, mid16.data(), blocks);
+        else
+            return prefilter8(row(yu), row(y), row(yd), n, kr, mid8.data(), blocks);
+    }
     std::vector<float> ramp;                  // x = 0..n-1
     std::vector<float> samples, tmp, bx, by;  // background and residual samples
     std::vector<float> xs, xs2;               // window column coordinates and their squares
@@ -269,7 +390,9 @@ struct Analyzer::Impl {
     Moments iterate_window(Rect& win, Moments mo, float threshold, int& iterations);
     double pedestal = 0;  // residual background found outside the window, subtracted by window_moments
     Rect window_around(const Moments& mo, double widths) const;
-    Rect window_around(const Moments& mo) const { return window_around(mo, opt.window_widths); }
+    Rect window_around(const Moments& mo) const {
+        return window_around(mo, opt.window_widths);
+    }
     BeamStats analyze(const ImageView& f);
 };
 
@@ -659,6 +782,17 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
     const float kr = static_cast<float>(opt.bad_pixel_k * sigma_r);
     const float contrast = static_cast<float>(opt.bad_pixel_contrast);
     const bool reject = opt.reject_bad_pixels && n >= 3 && m >= 3;
+    // Integer frames read as they are (no dark frame, no luminance): the integer pre-filter.
+    const bool int_filter = reject && dark.empty() && f.color == ColorMode::mono &&
+                            (f.type == PixelType::u16 || f.type == PixelType::u8) && kr >= 0;
+    const double kr_int =
+        int_filter ? std::min(std::floor(static_cast<double>(kr)), f.type == PixelType::u16 ? 65535.0 : 255.0)
+                   : 0.0;
+    if (int_filter) {
+        int_blocks.resize(static_cast<std::size_t>(n) / 8 + 1);
+        (f.type == PixelType::u16 ? mid16.resize(static_cast<std::size_t>(n) + 2)
+                                  : mid8.resize(static_cast<std::size_t>(n) + 2));
+    }
     float peak = -std::numeric_limits<float>::infinity();
     int peak_row = 0;
     long rejected = 0, saturated = 0;
@@ -672,7 +806,27 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
         float* out = work.data() + static_cast<std::size_t>(y) * n;
         const float row_bg = static_cast<float>(bg.at(0, y));
         const float gx = static_cast<float>(bg.gx);
-        if (reject) {
+        if (int_filter) {
+            const int yu = y > 0 ? y - 1 : 0, yd = y + 1 < m ? y + 1 : y;
+            const int blocks = f.type == PixelType::u16
+                                   ? prefilter_row<std::uint16_t>(
+                                         y, yu, yd, static_cast<std::uint16_t>(kr_int), int_blocks.data())
+                                   : prefilter_row<std::uint8_t>(y, yu, yd, static_cast<std::uint8_t>(kr_int),
+                                                                 int_blocks.data());
+            for (int x = 0; x < n; ++x) out[x] = cur[x + 1] - (row_bg + gx * ramp[x]);
+            const int span = 32 / static_cast<int>(f.type == PixelType::u16 ? 2 : 1);
+            for (int i = 0; i < blocks; ++i) {
+                // The float column medians this block's bound reads (mid[x .. x + span + 1]).
+                const int x0 = int_blocks[i], x1 = std::min(n, x0 + span);
+                column_median(up + x0, cur + x0, down + x0, std::min(x1 + 2, n + 2) - x0,
+                              col_mid.data() + x0);
+                int sub = 0;
+                for (int x = x0; x < x1; x += 8) flag_blocks[sub++] = x;
+                rejected +=
+                    replace_outliers(up, cur, down, col_mid.data(), flag_blocks.data(), sub, ramp.data(), n,
+                                     row_bg, gx, kr, contrast, out, check_sat ? sat : nullptr);
+            }
+        } else if (reject) {
             column_median(up, cur, down, n + 2, col_mid.data());
             const int blocks = subtract_and_flag(cur, col_mid.data(), ramp.data(), n, row_bg, gx, kr,
                                                  contrast, out, flag_blocks.data());
@@ -854,6 +1008,11 @@ std::string BeamStats::reasons() const {
 
 Analyzer::Analyzer(AnalysisOptions options) : impl_(std::make_unique<Impl>()) {
     set_options(options);
+    impl_->select_kernels(Kernels::best);
+}
+
+void Analyzer::set_kernels(Kernels kernels) {
+    impl_->select_kernels(kernels);
 }
 Analyzer::~Analyzer() = default;
 Analyzer::Analyzer(Analyzer&&) noexcept = default;

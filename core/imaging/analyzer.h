@@ -92,6 +92,12 @@ public:
     // Throws InvalidInput for a null, empty or inconsistent view, or an ROI outside the frame.
     BeamStats analyze(const ImageView& frame);
 
+    // The per-pixel kernels: `best` (default) picks the widest instruction set this CPU has (AVX2
+    // on x86-64) once, at construction; `portable` forces the build's baseline code. Both give
+    // identical results (tested); the switch exists for those tests and for comparing speed.
+    enum class Kernels { best, portable };
+    void set_kernels(Kernels kernels);
+
 private:
     struct Impl;
     std::unique_ptr<Impl> impl_;

@@ -172,10 +172,12 @@ int subtract_and_flag(const float* cur, const float* mid, const float* ramp, int
 // The exact test on the flagged pixels of the listed blocks: a pixel is replaced by its median when
 // |r| > kr and (r > c s, hot, or -r > c s / 2, dead), r = v - median9, s = |median9 - b|. A sampled
 // Gaussian of sigma >= 1.5 px never has a pixel 0.56 s above its neighbourhood median, nor one far
-// below it. Returns the replaced pixels; `sat` (may be null) loses the replaced ones.
+// below it. Returns the replaced pixels; `sat` (may be null) loses the replaced ones, and
+// `saturated` (may be null) counts one less for each replaced pixel at or above sat_level.
 int replace_outliers(const float* up, const float* cur, const float* down, const float* mid,
                      const int* blocks, int count, const float* ramp, int n, float row_bg, float gx, float kr,
-                     float contrast, float* out, std::uint8_t* sat) {
+                     float contrast, float* out, std::uint8_t* sat, float sat_level = 0,
+                     long* saturated = nullptr) {
     const float half = 0.5f * contrast;
     int replaced = 0;
     for (int i = 0; i < count; ++i) {
@@ -194,6 +196,7 @@ int replace_outliers(const float* up, const float* cur, const float* down, const
                 out[x] = med - b;
                 ++replaced;
                 if (sat) sat[x] = 0;
+                if (saturated && v >= sat_level) --*saturated;
             }
         }
     }
@@ -277,13 +280,68 @@ template <class T>
 #undef ALIGND_LOAD
 }
 
+// The rest of the integer fast path's per-row work, written so the compiler vectorizes it (and
+// compiled twice, as the pre-filter): the raw row converted into the padded float ring (exact),
+// the background-subtracted row (the same float expression as the general path), its maximum, and
+// the pixels at or above the saturation level, compared as integers (v >= level in float iff
+// v >= sat_from for integers; sat_from > max(T) when none can be).
 template <class T>
-using Prefilter = int (*)(const T*, const T*, const T*, int, T, T*, int*);
+[[gnu::always_inline]] inline void convert_body(const T* __restrict p, int n, float* __restrict ring) {
+    for (int x = 0; x < n; ++x) ring[x + 1] = static_cast<float>(p[x]);
+    ring[0] = ring[1];
+    ring[n + 1] = ring[n];
+}
+
+template <class T>
+[[gnu::always_inline]] inline float subtract_body(const T* __restrict p, const float* __restrict cur, int n,
+                                                  float row_bg, float gx, const float* __restrict ramp,
+                                                  float* __restrict out, unsigned sat_from, long* saturated) {
+    typedef float F __attribute__((vector_size(32)));
+    F top;
+    for (int k = 0; k < 8; ++k) top[k] = -std::numeric_limits<float>::infinity();
+    int x = 0;
+    for (; x + 8 <= n; x += 8) {
+        F v;
+        for (int k = 0; k < 8; ++k) v[k] = cur[x + 1 + k] - (row_bg + gx * ramp[x + k]);
+        std::memcpy(out + x, &v, sizeof v);
+        top = top < v ? v : top;
+    }
+    float row_max = -std::numeric_limits<float>::infinity();
+    for (int k = 0; k < 8; ++k) row_max = std::max(row_max, top[k]);
+    for (; x < n; ++x) {
+        out[x] = cur[x + 1] - (row_bg + gx * ramp[x]);
+        row_max = std::max(row_max, out[x]);
+    }
+    if (saturated) {
+        long count = 0;
+        for (int i = 0; i < n; ++i) count += p[i] >= sat_from;
+        *saturated += count;
+    }
+    return row_max;
+}
+
+template <class T>
+struct IntKernels {
+    int (*prefilter)(const T*, const T*, const T*, int, T, T*, int*);
+    void (*convert)(const T*, int, float*);
+    float (*subtract)(const T*, const float*, int, float, float, const float*, float*, unsigned, long*);
+};
 
 template <class T>
 int prefilter_portable(const T* up, const T* cur, const T* down, int n, T kr, T* mid, int* blocks) {
     return prefilter_body<T>(up, cur, down, n, kr, mid, blocks);
 }
+template <class T>
+void convert_portable(const T* p, int n, float* ring) {
+    convert_body<T>(p, n, ring);
+}
+template <class T>
+float subtract_portable(const T* p, const float* cur, int n, float row_bg, float gx, const float* ramp,
+                        float* out, unsigned sat_from, long* saturated) {
+    return subtract_body<T>(p, cur, n, row_bg, gx, ramp, out, sat_from, saturated);
+}
+template <class T>
+constexpr IntKernels<T> kPortable{&prefilter_portable<T>, &convert_portable<T>, &subtract_portable<T>};
 
 #if defined(__x86_64__) || defined(__i386__)
 #define ALIGND_IMAGING_AVX2 1
@@ -294,6 +352,18 @@ __attribute__((target("avx2"))) int prefilter_avx2(const T* up, const T* cur, co
                                                    T* mid, int* blocks) {
     return prefilter_body<T>(up, cur, down, n, kr, mid, blocks);
 }
+template <class T>
+__attribute__((target("avx2"))) void convert_avx2(const T* p, int n, float* ring) {
+    convert_body<T>(p, n, ring);
+}
+template <class T>
+__attribute__((target("avx2"))) float subtract_avx2(const T* p, const float* cur, int n, float row_bg,
+                                                    float gx, const float* ramp, float* out,
+                                                    unsigned sat_from, long* saturated) {
+    return subtract_body<T>(p, cur, n, row_bg, gx, ramp, out, sat_from, saturated);
+}
+template <class T>
+constexpr IntKernels<T> kAvx2{&prefilter_avx2<T>, &convert_avx2<T>, &subtract_avx2<T>};
 #endif
 
 // Background b(x, y) = level + gx (x - xc) + gy (y - yc) in ROI-local coordinates.
@@ -328,32 +398,26 @@ struct Analyzer::Impl {
     std::vector<int> int_blocks;            // blocks of the integer pre-filter holding a candidate
     std::vector<std::uint16_t> mid16;       // integer column medians (uint16 frames)
     std::vector<std::uint8_t> mid8;         // integer column medians (uint8 frames)
-    Prefilter<std::uint16_t> prefilter16 = &prefilter_portable<std::uint16_t>;
-    Prefilter<std::uint8_t> prefilter8 = &prefilter_portable<std::uint8_t>;
+    IntKernels<std::uint16_t> k16 = kPortable<std::uint16_t>;
+    IntKernels<std::uint8_t> k8 = kPortable<std::uint8_t>;
 
     void select_kernels(Analyzer::Kernels k) {
-        prefilter16 = &prefilter_portable<std::uint16_t>;
-        prefilter8 = &prefilter_portable<std::uint8_t>;
+        k16 = kPortable<std::uint16_t>;
+        k8 = kPortable<std::uint8_t>;
 #ifdef ALIGND_IMAGING_AVX2
         if (k == Analyzer::Kernels::best && __builtin_cpu_supports("avx2")) {
-            prefilter16 = &prefilter_avx2<std::uint16_t>;
-            prefilter8 = &prefilter_avx2<std::uint8_t>;
+            k16 = kAvx2<std::uint16_t>;
+            k8 = kAvx2<std::uint8_t>;
         }
 #else
         (void)k;
 #endif
     }
     template <class T>
-    int prefilter_row(int y, int yu, int yd, T kr, int* blocks) {
-        const T* base = static_cast<const T*>(frame->data);
-        auto row = [&](int yy) {
-            return base + static_cast<std::size_t>(ry + yy) * static_cast<std::size_t>(frame->width) +
-                   static_cast<std::size_t>(rx);
-        };
-        if constexpr (sizeof(T) == 2)
-            return prefilter16(row(yu), row(y), row(yd), n, kr, mid16.data(), blocks);
-        else
-            return prefilter8(row(yu), row(y), row(yd), n, kr, mid8.data(), blocks);
+    const T* raw_row(int y) const {
+        return static_cast<const T*>(frame->data) +
+               static_cast<std::size_t>(ry + y) * static_cast<std::size_t>(frame->width) +
+               static_cast<std::size_t>(rx);
     }
     std::vector<float> ramp;                  // x = 0..n-1
     std::vector<float> samples, tmp, bx, by;  // background and residual samples
@@ -782,67 +846,96 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
     const float kr = static_cast<float>(opt.bad_pixel_k * sigma_r);
     const float contrast = static_cast<float>(opt.bad_pixel_contrast);
     const bool reject = opt.reject_bad_pixels && n >= 3 && m >= 3;
-    // Integer frames read as they are (no dark frame, no luminance): the integer pre-filter.
-    const bool int_filter = reject && dark.empty() && f.color == ColorMode::mono &&
-                            (f.type == PixelType::u16 || f.type == PixelType::u8) && kr >= 0;
-    const double kr_int =
-        int_filter ? std::min(std::floor(static_cast<double>(kr)), f.type == PixelType::u16 ? 65535.0 : 255.0)
-                   : 0.0;
-    if (int_filter) {
-        int_blocks.resize(static_cast<std::size_t>(n) / 8 + 1);
-        (f.type == PixelType::u16 ? mid16.resize(static_cast<std::size_t>(n) + 2)
-                                  : mid8.resize(static_cast<std::size_t>(n) + 2));
-    }
     float peak = -std::numeric_limits<float>::infinity();
     int peak_row = 0;
     long rejected = 0, saturated = 0;
-    load_ring(0);
-    for (int y = 0; y < m; ++y) {
-        if (y + 1 < m) load_ring(y + 1);
-        const float* up = ring[(y > 0 ? y - 1 : 0) % 3].data();
-        const float* cur = ring[y % 3].data();
-        const float* down = ring[(y + 1 < m ? y + 1 : y) % 3].data();
-        std::uint8_t* sat = sat_ring[y % 3].data();
-        float* out = work.data() + static_cast<std::size_t>(y) * n;
-        const float row_bg = static_cast<float>(bg.at(0, y));
-        const float gx = static_cast<float>(bg.gx);
-        if (int_filter) {
-            const int yu = y > 0 ? y - 1 : 0, yd = y + 1 < m ? y + 1 : y;
-            const int blocks = f.type == PixelType::u16
-                                   ? prefilter_row<std::uint16_t>(
-                                         y, yu, yd, static_cast<std::uint16_t>(kr_int), int_blocks.data())
-                                   : prefilter_row<std::uint8_t>(y, yu, yd, static_cast<std::uint8_t>(kr_int),
-                                                                 int_blocks.data());
-            for (int x = 0; x < n; ++x) out[x] = cur[x + 1] - (row_bg + gx * ramp[x]);
-            const int span = 32 / static_cast<int>(f.type == PixelType::u16 ? 2 : 1);
-            for (int i = 0; i < blocks; ++i) {
-                // The float column medians this block's bound reads (mid[x .. x + span + 1]).
-                const int x0 = int_blocks[i], x1 = std::min(n, x0 + span);
-                column_median(up + x0, cur + x0, down + x0, std::min(x1 + 2, n + 2) - x0,
-                              col_mid.data() + x0);
-                int sub = 0;
-                for (int x = x0; x < x1; x += 8) flag_blocks[sub++] = x;
-                rejected +=
-                    replace_outliers(up, cur, down, col_mid.data(), flag_blocks.data(), sub, ramp.data(), n,
-                                     row_bg, gx, kr, contrast, out, check_sat ? sat : nullptr);
-            }
-        } else if (reject) {
-            column_median(up, cur, down, n + 2, col_mid.data());
-            const int blocks = subtract_and_flag(cur, col_mid.data(), ramp.data(), n, row_bg, gx, kr,
-                                                 contrast, out, flag_blocks.data());
-            rejected +=
-                replace_outliers(up, cur, down, col_mid.data(), flag_blocks.data(), blocks, ramp.data(), n,
-                                 row_bg, gx, kr, contrast, out, check_sat ? sat : nullptr);
-        } else {
-            for (int x = 0; x < n; ++x) out[x] = cur[x + 1] - (row_bg + gx * ramp[x]);
-        }
-        if (check_sat) saturated += count_set(sat, n);
-        const float row_max = Eigen::Map<const Eigen::ArrayXf>(out, n).maxCoeff();
+    auto finish_row = [&](int y, float row_max, const float* out) {
         if (row_max > peak) {
             peak = row_max;
             peak_row = y;
         }
         if (threshold_known && row_max > threshold) spot_finder.add_row(y, out, n, threshold);
+    };
+    // Integer mono frames without a dark frame: the values are exact in float, so the pass runs on
+    // the raw rows (integer pre-filter, integer saturation test) with the same float results.
+    // A NaN kr flags nothing in the float bound, so rejection is then skipped here too.
+    auto integer_pass = [&]<class T>(const IntKernels<T>& K, std::vector<T>& mid) {
+        constexpr double kMax = std::numeric_limits<T>::max();
+        const bool reject_int = reject && kr >= 0;
+        const T kr_int = static_cast<T>(reject_int ? std::min(std::floor(static_cast<double>(kr)), kMax) : 0);
+        const double lv = std::ceil(static_cast<double>(level));
+        const unsigned sat_from = lv <= 0     ? 0u
+                                  : lv > kMax ? static_cast<unsigned>(kMax) + 1
+                                              : static_cast<unsigned>(lv);
+        if (reject_int) {
+            int_blocks.resize(static_cast<std::size_t>(n) / 8 + 1);
+            mid.resize(static_cast<std::size_t>(n) + 2);
+        }
+        constexpr int span = 32 / sizeof(T);
+        K.convert(raw_row<T>(0), n, ring[0].data());
+        for (int y = 0; y < m; ++y) {
+            if (y + 1 < m) K.convert(raw_row<T>(y + 1), n, ring[(y + 1) % 3].data());
+            const float* up = ring[(y > 0 ? y - 1 : 0) % 3].data();
+            const float* cur = ring[y % 3].data();
+            const float* down = ring[(y + 1 < m ? y + 1 : y) % 3].data();
+            float* out = work.data() + static_cast<std::size_t>(y) * n;
+            const float row_bg = static_cast<float>(bg.at(0, y));
+            const float gx = static_cast<float>(bg.gx);
+            float row_max = K.subtract(raw_row<T>(y), cur, n, row_bg, gx, ramp.data(), out, sat_from,
+                                       check_sat ? &saturated : nullptr);
+            if (reject_int) {
+                const int blocks =
+                    K.prefilter(raw_row<T>(y > 0 ? y - 1 : 0), raw_row<T>(y),
+                                raw_row<T>(y + 1 < m ? y + 1 : y), n, kr_int, mid.data(), int_blocks.data());
+                bool changed = false;
+                for (int i = 0; i < blocks; ++i) {
+                    // The float column medians this block's bound reads (mid[x .. x + span + 1]).
+                    const int x0 = int_blocks[i], x1 = std::min(n, x0 + span);
+                    column_median(up + x0, cur + x0, down + x0, x1 + 2 - x0, col_mid.data() + x0);
+                    int sub = 0;
+                    for (int x = x0; x < x1; x += 8) flag_blocks[sub++] = x;
+                    const int r = replace_outliers(up, cur, down, col_mid.data(), flag_blocks.data(), sub,
+                                                   ramp.data(), n, row_bg, gx, kr, contrast, out, nullptr,
+                                                   level, check_sat ? &saturated : nullptr);
+                    rejected += r;
+                    changed = changed || r > 0;
+                }
+                // A replaced pixel may have been the row's maximum.
+                if (changed) row_max = Eigen::Map<const Eigen::ArrayXf>(out, n).maxCoeff();
+            }
+            finish_row(y, row_max, out);
+        }
+    };
+    const bool integer =
+        dark.empty() && f.color == ColorMode::mono && (f.type == PixelType::u16 || f.type == PixelType::u8);
+    if (integer && f.type == PixelType::u16) {
+        integer_pass(k16, mid16);
+    } else if (integer) {
+        integer_pass(k8, mid8);
+    } else {
+        load_ring(0);
+        for (int y = 0; y < m; ++y) {
+            if (y + 1 < m) load_ring(y + 1);
+            const float* up = ring[(y > 0 ? y - 1 : 0) % 3].data();
+            const float* cur = ring[y % 3].data();
+            const float* down = ring[(y + 1 < m ? y + 1 : y) % 3].data();
+            std::uint8_t* sat = sat_ring[y % 3].data();
+            float* out = work.data() + static_cast<std::size_t>(y) * n;
+            const float row_bg = static_cast<float>(bg.at(0, y));
+            const float gx = static_cast<float>(bg.gx);
+            if (reject) {
+                column_median(up, cur, down, n + 2, col_mid.data());
+                const int blocks = subtract_and_flag(cur, col_mid.data(), ramp.data(), n, row_bg, gx, kr,
+                                                     contrast, out, flag_blocks.data());
+                rejected +=
+                    replace_outliers(up, cur, down, col_mid.data(), flag_blocks.data(), blocks, ramp.data(),
+                                     n, row_bg, gx, kr, contrast, out, check_sat ? sat : nullptr);
+            } else {
+                for (int x = 0; x < n; ++x) out[x] = cur[x + 1] - (row_bg + gx * ramp[x]);
+            }
+            if (check_sat) saturated += count_set(sat, n);
+            finish_row(y, Eigen::Map<const Eigen::ArrayXf>(out, n).maxCoeff(), out);
+        }
     }
     {
         const float* out = work.data() + static_cast<std::size_t>(peak_row) * n;

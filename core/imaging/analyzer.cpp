@@ -169,15 +169,22 @@ int subtract_and_flag(const float* cur, const float* mid, const float* ramp, int
     return count;
 }
 
+// A replaced pixel of the working frame (column, cleaned background-subtracted value).
+struct Patch {
+    int x;
+    float value;
+};
+
 // The exact test on the flagged pixels of the listed blocks: a pixel is replaced by its median when
 // |r| > kr and (r > c s, hot, or -r > c s / 2, dead), r = v - median9, s = |median9 - b|. A sampled
 // Gaussian of sigma >= 1.5 px never has a pixel 0.56 s above its neighbourhood median, nor one far
 // below it. Returns the replaced pixels; `sat` (may be null) loses the replaced ones, and
-// `saturated` (may be null) counts one less for each replaced pixel at or above sat_level.
+// `saturated` (may be null) counts one less for each replaced pixel at or above sat_level;
+// `patches` (may be null) receives every replacement.
 int replace_outliers(const float* up, const float* cur, const float* down, const float* mid,
                      const int* blocks, int count, const float* ramp, int n, float row_bg, float gx, float kr,
                      float contrast, float* out, std::uint8_t* sat, float sat_level = 0,
-                     long* saturated = nullptr) {
+                     long* saturated = nullptr, std::vector<Patch>* patches = nullptr) {
     const float half = 0.5f * contrast;
     int replaced = 0;
     for (int i = 0; i < count; ++i) {
@@ -197,6 +204,7 @@ int replace_outliers(const float* up, const float* cur, const float* down, const
                 ++replaced;
                 if (sat) sat[x] = 0;
                 if (saturated && v >= sat_level) --*saturated;
+                if (patches) patches->push_back(Patch{x, out[x]});
             }
         }
     }
@@ -320,11 +328,20 @@ template <class T>
     return row_max;
 }
 
+// A row of the working frame recomputed from the raw row: the same float expression as the pass
+// (float(v) is exact), so a recomputed row equals the one the pass produced, before replacements.
+template <class T>
+[[gnu::always_inline]] inline void materialize_body(const T* __restrict p, int w, float row_bg, float gx,
+                                                    const float* __restrict ramp, float* __restrict out) {
+    for (int x = 0; x < w; ++x) out[x] = static_cast<float>(p[x]) - (row_bg + gx * ramp[x]);
+}
+
 template <class T>
 struct IntKernels {
     int (*prefilter)(const T*, const T*, const T*, int, T, T*, int*);
     void (*convert)(const T*, int, float*);
     float (*subtract)(const T*, const float*, int, float, float, const float*, float*, unsigned, long*);
+    void (*materialize)(const T*, int, float, float, const float*, float*);
 };
 
 template <class T>
@@ -341,7 +358,12 @@ float subtract_portable(const T* p, const float* cur, int n, float row_bg, float
     return subtract_body<T>(p, cur, n, row_bg, gx, ramp, out, sat_from, saturated);
 }
 template <class T>
-constexpr IntKernels<T> kPortable{&prefilter_portable<T>, &convert_portable<T>, &subtract_portable<T>};
+void materialize_portable(const T* p, int w, float row_bg, float gx, const float* ramp, float* out) {
+    materialize_body<T>(p, w, row_bg, gx, ramp, out);
+}
+template <class T>
+constexpr IntKernels<T> kPortable{&prefilter_portable<T>, &convert_portable<T>, &subtract_portable<T>,
+                                  &materialize_portable<T>};
 
 #if defined(__x86_64__) || defined(__i386__)
 #define ALIGND_IMAGING_AVX2 1
@@ -363,7 +385,12 @@ __attribute__((target("avx2"))) float subtract_avx2(const T* p, const float* cur
     return subtract_body<T>(p, cur, n, row_bg, gx, ramp, out, sat_from, saturated);
 }
 template <class T>
-constexpr IntKernels<T> kAvx2{&prefilter_avx2<T>, &convert_avx2<T>, &subtract_avx2<T>};
+__attribute__((target("avx2"))) void materialize_avx2(const T* p, int w, float row_bg, float gx,
+                                                      const float* ramp, float* out) {
+    materialize_body<T>(p, w, row_bg, gx, ramp, out);
+}
+template <class T>
+constexpr IntKernels<T> kAvx2{&prefilter_avx2<T>, &convert_avx2<T>, &subtract_avx2<T>, &materialize_avx2<T>};
 #endif
 
 // Background b(x, y) = level + gx (x - xc) + gy (y - yc) in ROI-local coordinates.
@@ -413,6 +440,35 @@ struct Analyzer::Impl {
         (void)k;
 #endif
     }
+    // The integer pass keeps no working frame: a row is recomputed from the raw frame (half the
+    // bytes of a float frame, and 16 MB less written for 2048x2048) plus its patches.
+    bool lazy = false;
+    Plane plane;                   // the background of this frame
+    std::vector<float> line;       // the pass's current row
+    std::vector<float> row_buf;    // work_row's output
+    std::vector<Patch> patches;    // replaced pixels, by row
+    std::vector<int> patch_begin;  // row y's patches: [patch_begin[y], patch_begin[y + 1])
+
+    // Row y of the cleaned, background-subtracted ROI, columns [x0, x0 + w). Valid until the next call.
+    const float* work_row(int y, int x0, int w) {
+        if (!lazy) return work.data() + static_cast<std::size_t>(y) * n + x0;
+        const float row_bg = static_cast<float>(plane.at(0, y));
+        const float gx = static_cast<float>(plane.gx);
+        // The same offset modulo 8 floats as the row in a full working frame would have: Eigen's
+        // reductions peel to an aligned packet boundary, so the summation order, and with it the
+        // round-off, stays that of the working-frame build (both buffers come from operator new).
+        float* out = row_buf.data() + ((static_cast<std::size_t>(y) * n + static_cast<std::size_t>(x0)) & 7);
+        if (frame->type == PixelType::u16)
+            k16.materialize(raw_row<std::uint16_t>(y) + x0, w, row_bg, gx, ramp.data() + x0, out);
+        else
+            k8.materialize(raw_row<std::uint8_t>(y) + x0, w, row_bg, gx, ramp.data() + x0, out);
+        for (int i = patch_begin[y]; i < patch_begin[y + 1]; ++i) {
+            const Patch& p = patches[static_cast<std::size_t>(i)];
+            if (p.x >= x0 && p.x < x0 + w) out[p.x - x0] = p.value;
+        }
+        return out;
+    }
+
     template <class T>
     const T* raw_row(int y) const {
         return static_cast<const T*>(frame->data) +
@@ -606,7 +662,7 @@ Moments Analyzer::Impl::window_moments(const Rect& r, float threshold) {
     Eigen::Map<const Eigen::ArrayXf> X(xs.data(), w), X2(xs2.data(), w);
     double S0 = 0, Sx = 0, Sxx = 0, Sy = 0, Syy = 0, Sxy = 0;
     for (int y = r.y0; y < r.y1; ++y) {
-        Eigen::Map<const Eigen::ArrayXf> row(work.data() + static_cast<std::size_t>(y) * n + r.x0, w);
+        Eigen::Map<const Eigen::ArrayXf> row(work_row(y, r.x0, w), w);
         double s0, s1, s2;
         if (opt.threshold_moments) {
             const Eigen::ArrayXf::ConstantReturnType zero = Eigen::ArrayXf::Zero(w);
@@ -662,7 +718,7 @@ double Analyzer::Impl::outside_pedestal(const Rect& win, double noise) {
     samples.clear();
     samples.reserve(std::min<std::size_t>(static_cast<std::size_t>(n) * m, 4 * 65536));
     for (int y = step / 2; y < m; y += step) {
-        const float* row = work.data() + static_cast<std::size_t>(y) * n;
+        const float* row = work_row(y, 0, n);
         const bool in_rows = y >= win.y0 && y < win.y1;
         for (int x = step / 2; x < n; x += step) {
             if (in_rows && x >= win.x0 && x < win.x1) continue;
@@ -680,7 +736,7 @@ void Analyzer::Impl::project(const Rect& r, const Rect& band, float threshold) {
     col_buf.assign(static_cast<std::size_t>(w), 0.0f);
     Eigen::Map<Eigen::ArrayXf> col(col_buf.data(), w);
     for (int y = band.y0; y < band.y1; ++y) {
-        Eigen::Map<const Eigen::ArrayXf> row(work.data() + static_cast<std::size_t>(y) * n + r.x0, w);
+        Eigen::Map<const Eigen::ArrayXf> row(work_row(y, r.x0, w), w);
         if (cut)
             col += (row > threshold).select(row, Eigen::ArrayXf::Zero(w));
         else
@@ -691,7 +747,7 @@ void Analyzer::Impl::project(const Rect& r, const Rect& band, float threshold) {
     const int bw = band.width();
     proj_y.resize(static_cast<std::size_t>(r.height()));
     for (int y = r.y0; y < r.y1; ++y) {
-        Eigen::Map<const Eigen::ArrayXf> row(work.data() + static_cast<std::size_t>(y) * n + band.x0, bw);
+        Eigen::Map<const Eigen::ArrayXf> row(work_row(y, band.x0, bw), bw);
         proj_y[static_cast<std::size_t>(y - r.y0)] =
             cut ? (row > threshold).select(row, Eigen::ArrayXf::Zero(bw)).sum() : row.sum() - pedestal * bw;
     }
@@ -817,7 +873,21 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
 
     // 3. The one full pass.
     const std::size_t npix = static_cast<std::size_t>(n) * static_cast<std::size_t>(m);
-    work.resize(npix);
+    plane = bg;
+    // Integer mono frames without a dark frame: the values are exact in float, so the pass runs on
+    // the raw rows (integer pre-filter, integer saturation test) and keeps only the replaced pixels.
+    lazy =
+        dark.empty() && f.color == ColorMode::mono && (f.type == PixelType::u16 || f.type == PixelType::u8);
+    if (lazy) {
+        line.resize(static_cast<std::size_t>(n));
+        row_buf.resize(static_cast<std::size_t>(n) + 8);
+        patch_begin.resize(static_cast<std::size_t>(m) + 1);
+        patches.clear();
+        // Room for 1.6 % replaced pixels (or 4096) up front: growth after warm-up would allocate.
+        patches.reserve(std::max<std::size_t>(4096, npix / 64));
+    } else {
+        work.resize(npix);
+    }
     for (int k = 0; k < 3; ++k) {
         ring[k].resize(static_cast<std::size_t>(n) + 2);
         sat_ring[k].resize(static_cast<std::size_t>(n));
@@ -856,9 +926,8 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
         }
         if (threshold_known && row_max > threshold) spot_finder.add_row(y, out, n, threshold);
     };
-    // Integer mono frames without a dark frame: the values are exact in float, so the pass runs on
-    // the raw rows (integer pre-filter, integer saturation test) with the same float results.
-    // A NaN kr flags nothing in the float bound, so rejection is then skipped here too.
+    // The integer pass (lazy: see work_row), with the same float results as the general one. A NaN
+    // kr flags nothing in the float bound, so rejection is then skipped here too.
     auto integer_pass = [&]<class T>(const IntKernels<T>& K, std::vector<T>& mid) {
         constexpr double kMax = std::numeric_limits<T>::max();
         const bool reject_int = reject && kr >= 0;
@@ -878,7 +947,8 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
             const float* up = ring[(y > 0 ? y - 1 : 0) % 3].data();
             const float* cur = ring[y % 3].data();
             const float* down = ring[(y + 1 < m ? y + 1 : y) % 3].data();
-            float* out = work.data() + static_cast<std::size_t>(y) * n;
+            float* out = line.data();
+            patch_begin[static_cast<std::size_t>(y)] = static_cast<int>(patches.size());
             const float row_bg = static_cast<float>(bg.at(0, y));
             const float gx = static_cast<float>(bg.gx);
             float row_max = K.subtract(raw_row<T>(y), cur, n, row_bg, gx, ramp.data(), out, sat_from,
@@ -892,11 +962,14 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
                     // The float column medians this block's bound reads (mid[x .. x + span + 1]).
                     const int x0 = int_blocks[i], x1 = std::min(n, x0 + span);
                     column_median(up + x0, cur + x0, down + x0, x1 + 2 - x0, col_mid.data() + x0);
-                    int sub = 0;
-                    for (int x = x0; x < x1; x += 8) flag_blocks[sub++] = x;
+                    // The float bound in 8-lane blocks (rewriting the same values of out).
+                    const int sub =
+                        subtract_and_flag(cur + x0, col_mid.data() + x0, ramp.data() + x0, x1 - x0, row_bg,
+                                          gx, kr, contrast, out + x0, flag_blocks.data());
+                    for (int k = 0; k < sub; ++k) flag_blocks[k] += x0;
                     const int r = replace_outliers(up, cur, down, col_mid.data(), flag_blocks.data(), sub,
                                                    ramp.data(), n, row_bg, gx, kr, contrast, out, nullptr,
-                                                   level, check_sat ? &saturated : nullptr);
+                                                   level, check_sat ? &saturated : nullptr, &patches);
                     rejected += r;
                     changed = changed || r > 0;
                 }
@@ -905,12 +978,11 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
             }
             finish_row(y, row_max, out);
         }
+        patch_begin[static_cast<std::size_t>(m)] = static_cast<int>(patches.size());
     };
-    const bool integer =
-        dark.empty() && f.color == ColorMode::mono && (f.type == PixelType::u16 || f.type == PixelType::u8);
-    if (integer && f.type == PixelType::u16) {
+    if (lazy && f.type == PixelType::u16) {
         integer_pass(k16, mid16);
-    } else if (integer) {
+    } else if (lazy) {
         integer_pass(k8, mid8);
     } else {
         load_ring(0);
@@ -938,7 +1010,7 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
         }
     }
     {
-        const float* out = work.data() + static_cast<std::size_t>(peak_row) * n;
+        const float* out = work_row(peak_row, 0, n);
         st.peak_x = rx + static_cast<int>(std::max_element(out, out + n) - out);
         st.peak_y = ry + peak_row;
     }
@@ -948,8 +1020,7 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
     st.snr = noise > 0 ? peak / noise : (peak > 0 ? std::numeric_limits<double>::infinity() : 0.0);
     if (!threshold_known) {
         threshold = static_cast<float>(opt.threshold_fraction * peak);
-        for (int y = 0; y < m; ++y)
-            spot_finder.add_row(y, work.data() + static_cast<std::size_t>(y) * n, n, threshold);
+        for (int y = 0; y < m; ++y) spot_finder.add_row(y, work_row(y, 0, n), n, threshold);
     }
 
     // 4. Spots: the main one has the largest flux above threshold.

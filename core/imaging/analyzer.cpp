@@ -180,11 +180,13 @@ struct Patch {
 // Gaussian of sigma >= 1.5 px never has a pixel 0.56 s above its neighbourhood median, nor one far
 // below it. Returns the replaced pixels; `sat` (may be null) loses the replaced ones, and
 // `saturated` (may be null) counts one less for each replaced pixel at or above sat_level;
-// `patches` (may be null) receives every replacement.
+// `patches` (may be null) receives every replacement, and `clean` (a padded row like cur, may be
+// null) the replacing medians.
 int replace_outliers(const float* up, const float* cur, const float* down, const float* mid,
                      const int* blocks, int count, const float* ramp, int n, float row_bg, float gx, float kr,
                      float contrast, float* out, std::uint8_t* sat, float sat_level = 0,
-                     long* saturated = nullptr, std::vector<Patch>* patches = nullptr) {
+                     long* saturated = nullptr, std::vector<Patch>* patches = nullptr,
+                     float* clean = nullptr) {
     const float half = 0.5f * contrast;
     int replaced = 0;
     for (int i = 0; i < count; ++i) {
@@ -205,6 +207,7 @@ int replace_outliers(const float* up, const float* cur, const float* down, const
                 if (sat) sat[x] = 0;
                 if (saturated && v >= sat_level) --*saturated;
                 if (patches) patches->push_back(Patch{x, out[x]});
+                if (clean) clean[x + 1] = med;
             }
         }
     }
@@ -309,8 +312,10 @@ template <class T>
     for (int k = 0; k < 8; ++k) top[k] = -std::numeric_limits<float>::infinity();
     int x = 0;
     for (; x + 8 <= n; x += 8) {
-        F v;
-        for (int k = 0; k < 8; ++k) v[k] = cur[x + 1 + k] - (row_bg + gx * ramp[x + k]);
+        F c, r;
+        std::memcpy(&c, cur + x + 1, sizeof c);
+        std::memcpy(&r, ramp + x, sizeof r);
+        const F v = c - (row_bg + gx * r);
         std::memcpy(out + x, &v, sizeof v);
         top = top < v ? v : top;
     }
@@ -320,9 +325,10 @@ template <class T>
         out[x] = cur[x + 1] - (row_bg + gx * ramp[x]);
         row_max = std::max(row_max, out[x]);
     }
-    if (saturated) {
-        long count = 0;
-        for (int i = 0; i < n; ++i) count += p[i] >= sat_from;
+    if (saturated && sat_from <= std::numeric_limits<T>::max()) {
+        const T from = static_cast<T>(sat_from);
+        int count = 0;
+        for (int i = 0; i < n; ++i) count += p[i] >= from;
         *saturated += count;
     }
     return row_max;
@@ -446,6 +452,7 @@ struct Analyzer::Impl {
     Plane plane;                   // the background of this frame
     std::vector<float> line;       // the pass's current row
     std::vector<float> row_buf;    // work_row's output
+    std::vector<float> clean_row;  // the pass's current row with its replacements (padded)
     std::vector<Patch> patches;    // replaced pixels, by row
     std::vector<int> patch_begin;  // row y's patches: [patch_begin[y], patch_begin[y + 1])
 
@@ -880,6 +887,7 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
         dark.empty() && f.color == ColorMode::mono && (f.type == PixelType::u16 || f.type == PixelType::u8);
     if (lazy) {
         line.resize(static_cast<std::size_t>(n));
+        clean_row.resize(static_cast<std::size_t>(n) + 2);
         row_buf.resize(static_cast<std::size_t>(n) + 8);
         patch_begin.resize(static_cast<std::size_t>(m) + 1);
         patches.clear();
@@ -951,31 +959,35 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
             patch_begin[static_cast<std::size_t>(y)] = static_cast<int>(patches.size());
             const float row_bg = static_cast<float>(bg.at(0, y));
             const float gx = static_cast<float>(bg.gx);
-            float row_max = K.subtract(raw_row<T>(y), cur, n, row_bg, gx, ramp.data(), out, sat_from,
-                                       check_sat ? &saturated : nullptr);
+            // Replacements first, into a copy of the row (the ring keeps the raw values for the
+            // next rows' medians), so that one subtraction gives the cleaned row and its maximum.
+            const float* src = cur;
             if (reject_int) {
                 const int blocks =
                     K.prefilter(raw_row<T>(y > 0 ? y - 1 : 0), raw_row<T>(y),
                                 raw_row<T>(y + 1 < m ? y + 1 : y), n, kr_int, mid.data(), int_blocks.data());
-                bool changed = false;
+                if (blocks > 0) {
+                    std::memcpy(clean_row.data(), cur, sizeof(float) * (static_cast<std::size_t>(n) + 2));
+                    src = clean_row.data();
+                }
                 for (int i = 0; i < blocks; ++i) {
                     // The float column medians this block's bound reads (mid[x .. x + span + 1]).
                     const int x0 = int_blocks[i], x1 = std::min(n, x0 + span);
                     column_median(up + x0, cur + x0, down + x0, x1 + 2 - x0, col_mid.data() + x0);
-                    // The float bound in 8-lane blocks (rewriting the same values of out).
+                    // The float bound in 8-lane blocks (its out values are overwritten below).
                     const int sub =
                         subtract_and_flag(cur + x0, col_mid.data() + x0, ramp.data() + x0, x1 - x0, row_bg,
                                           gx, kr, contrast, out + x0, flag_blocks.data());
                     for (int k = 0; k < sub; ++k) flag_blocks[k] += x0;
-                    const int r = replace_outliers(up, cur, down, col_mid.data(), flag_blocks.data(), sub,
-                                                   ramp.data(), n, row_bg, gx, kr, contrast, out, nullptr,
-                                                   level, check_sat ? &saturated : nullptr, &patches);
-                    rejected += r;
-                    changed = changed || r > 0;
+                    rejected +=
+                        replace_outliers(up, cur, down, col_mid.data(), flag_blocks.data(), sub, ramp.data(),
+                                         n, row_bg, gx, kr, contrast, out, nullptr, level,
+                                         check_sat ? &saturated : nullptr, &patches, clean_row.data());
                 }
-                // A replaced pixel may have been the row's maximum.
-                if (changed) row_max = Eigen::Map<const Eigen::ArrayXf>(out, n).maxCoeff();
             }
+            // out = src - b: at a replaced pixel med - b, the value replace_outliers patched in.
+            const float row_max = K.subtract(raw_row<T>(y), src, n, row_bg, gx, ramp.data(), out, sat_from,
+                                             check_sat ? &saturated : nullptr);
             finish_row(y, row_max, out);
         }
         patch_begin[static_cast<std::size_t>(m)] = static_cast<int>(patches.size());

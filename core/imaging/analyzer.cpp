@@ -180,13 +180,12 @@ struct Patch {
 // Gaussian of sigma >= 1.5 px never has a pixel 0.56 s above its neighbourhood median, nor one far
 // below it. Returns the replaced pixels; `sat` (may be null) loses the replaced ones, and
 // `saturated` (may be null) counts one less for each replaced pixel at or above sat_level;
-// `patches` (may be null) receives every replacement, and `clean` (a padded row like cur, may be
-// null) the replacing medians.
+// `patches` (may be null) receives every replacement and `meds` (may be null) its median.
 int replace_outliers(const float* up, const float* cur, const float* down, const float* mid,
                      const int* blocks, int count, const float* ramp, int n, float row_bg, float gx, float kr,
                      float contrast, float* out, std::uint8_t* sat, float sat_level = 0,
                      long* saturated = nullptr, std::vector<Patch>* patches = nullptr,
-                     float* clean = nullptr) {
+                     std::vector<float>* meds = nullptr) {
     const float half = 0.5f * contrast;
     int replaced = 0;
     for (int i = 0; i < count; ++i) {
@@ -207,7 +206,7 @@ int replace_outliers(const float* up, const float* cur, const float* down, const
                 if (sat) sat[x] = 0;
                 if (saturated && v >= sat_level) --*saturated;
                 if (patches) patches->push_back(Patch{x, out[x]});
-                if (clean) clean[x + 1] = med;
+                if (meds) meds->push_back(med);
             }
         }
     }
@@ -452,7 +451,7 @@ struct Analyzer::Impl {
     Plane plane;                   // the background of this frame
     std::vector<float> line;       // the pass's current row
     std::vector<float> row_buf;    // work_row's output
-    std::vector<float> clean_row;  // the pass's current row with its replacements (padded)
+    std::vector<float> meds;       // the replacing medians, as patches
     std::vector<Patch> patches;    // replaced pixels, by row
     std::vector<int> patch_begin;  // row y's patches: [patch_begin[y], patch_begin[y + 1])
 
@@ -887,12 +886,13 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
         dark.empty() && f.color == ColorMode::mono && (f.type == PixelType::u16 || f.type == PixelType::u8);
     if (lazy) {
         line.resize(static_cast<std::size_t>(n));
-        clean_row.resize(static_cast<std::size_t>(n) + 2);
         row_buf.resize(static_cast<std::size_t>(n) + 8);
         patch_begin.resize(static_cast<std::size_t>(m) + 1);
         patches.clear();
         // Room for 1.6 % replaced pixels (or 4096) up front: growth after warm-up would allocate.
         patches.reserve(std::max<std::size_t>(4096, npix / 64));
+        meds.clear();
+        meds.reserve(patches.capacity());
     } else {
         work.resize(npix);
     }
@@ -959,17 +959,15 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
             patch_begin[static_cast<std::size_t>(y)] = static_cast<int>(patches.size());
             const float row_bg = static_cast<float>(bg.at(0, y));
             const float gx = static_cast<float>(bg.gx);
-            // Replacements first, into a copy of the row (the ring keeps the raw values for the
-            // next rows' medians), so that one subtraction gives the cleaned row and its maximum.
-            const float* src = cur;
+            // Replacements first; their medians go into the ring row for the subtraction only (the
+            // next rows' medians need the raw values back), so one subtraction gives the cleaned
+            // row and its maximum.
+            float* ring_cur = ring[y % 3].data();
+            const std::size_t first = patches.size();
             if (reject_int) {
                 const int blocks =
                     K.prefilter(raw_row<T>(y > 0 ? y - 1 : 0), raw_row<T>(y),
                                 raw_row<T>(y + 1 < m ? y + 1 : y), n, kr_int, mid.data(), int_blocks.data());
-                if (blocks > 0) {
-                    std::memcpy(clean_row.data(), cur, sizeof(float) * (static_cast<std::size_t>(n) + 2));
-                    src = clean_row.data();
-                }
                 for (int i = 0; i < blocks; ++i) {
                     // The float column medians this block's bound reads (mid[x .. x + span + 1]).
                     const int x0 = int_blocks[i], x1 = std::min(n, x0 + span);
@@ -979,15 +977,17 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
                         subtract_and_flag(cur + x0, col_mid.data() + x0, ramp.data() + x0, x1 - x0, row_bg,
                                           gx, kr, contrast, out + x0, flag_blocks.data());
                     for (int k = 0; k < sub; ++k) flag_blocks[k] += x0;
-                    rejected +=
-                        replace_outliers(up, cur, down, col_mid.data(), flag_blocks.data(), sub, ramp.data(),
-                                         n, row_bg, gx, kr, contrast, out, nullptr, level,
-                                         check_sat ? &saturated : nullptr, &patches, clean_row.data());
+                    rejected += replace_outliers(up, cur, down, col_mid.data(), flag_blocks.data(), sub,
+                                                 ramp.data(), n, row_bg, gx, kr, contrast, out, nullptr,
+                                                 level, check_sat ? &saturated : nullptr, &patches, &meds);
                 }
             }
-            // out = src - b: at a replaced pixel med - b, the value replace_outliers patched in.
-            const float row_max = K.subtract(raw_row<T>(y), src, n, row_bg, gx, ramp.data(), out, sat_from,
+            // out = cur - b: at a replaced pixel med - b, the value replace_outliers patched in.
+            for (std::size_t i = first; i < patches.size(); ++i) ring_cur[patches[i].x + 1] = meds[i];
+            const float row_max = K.subtract(raw_row<T>(y), cur, n, row_bg, gx, ramp.data(), out, sat_from,
                                              check_sat ? &saturated : nullptr);
+            for (std::size_t i = first; i < patches.size(); ++i)
+                ring_cur[patches[i].x + 1] = static_cast<float>(raw_row<T>(y)[patches[i].x]);
             finish_row(y, row_max, out);
         }
         patch_begin[static_cast<std::size_t>(m)] = static_cast<int>(patches.size());

@@ -1,19 +1,62 @@
 #include "core/imaging/robust.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 
 namespace alignd::imaging::robust {
+namespace {
+
+// Floats mapped to unsigned keys in the same order (negative: all bits flipped; positive: sign bit
+// set), so an order statistic can be found by its key's digits.
+inline std::uint32_t key_of(float f) {
+    std::uint32_t u;
+    std::memcpy(&u, &f, sizeof u);
+    return (u & 0x80000000u) ? ~u : (u | 0x80000000u);
+}
+inline float float_of(std::uint32_t k) {
+    const std::uint32_t u = (k & 0x80000000u) ? (k & 0x7fffffffu) : ~k;
+    float f;
+    std::memcpy(&f, &u, sizeof f);
+    return f;
+}
+
+// The k-th smallest value (0-based) by radix selection on the keys, 11 + 11 + 10 bits: three
+// counting passes, no reordering, no branch on the data (std::nth_element's partitioning
+// mispredicts about every other comparison on noise). The value equals nth_element's s[k]
+// for NaN-free samples (the k-th order statistic is one value; -0 and +0 compare equal anyway).
+float select_kth(std::span<const float> s, std::size_t k) {
+    constexpr int kShift[3] = {21, 10, 0};
+    constexpr int kBits[3] = {11, 11, 10};
+    std::array<std::uint32_t, 2048> hist;
+    std::uint32_t prefix = 0, mask = 0;
+    for (int pass = 0; pass < 3; ++pass) {
+        const std::uint32_t bins = 1u << kBits[pass], digit = bins - 1;
+        std::fill(hist.begin(), hist.begin() + bins, 0u);
+        for (const float v : s) {
+            const std::uint32_t kv = key_of(v);
+            if ((kv & mask) == prefix) ++hist[(kv >> kShift[pass]) & digit];
+        }
+        std::uint32_t b = 0;
+        while (k >= hist[b]) k -= hist[b++];
+        prefix |= b << kShift[pass];
+        mask |= digit << kShift[pass];
+    }
+    return float_of(prefix);
+}
+
+}  // namespace
 
 double quantile(std::span<float> s, double q) {
     const std::size_t n = s.size();
     if (n == 0) return std::nan("");
     q = std::clamp(q, 0.0, 1.0);
     const std::size_t k = std::min(n - 1, static_cast<std::size_t>(q * static_cast<double>(n - 1) + 0.5));
-    std::nth_element(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(k), s.end());
-    const float v = s[k];
-    // Ties: count the values below and equal to v (nth_element leaves smaller ones before k).
+    const float v = select_kth(s, k);
+    // Ties: count the values below and equal to v.
     std::size_t below = 0, equal = 0;
     for (std::size_t i = 0; i < n; ++i) {
         below += s[i] < v;

@@ -6,7 +6,7 @@
 
 namespace alignd::imaging::robust {
 
-// The q-quantile (0 <= q <= 1) of the samples, reordering them. Integer-valued camera data has
+// The q-quantile (0 <= q <= 1) of the samples (NaN-free). Integer-valued camera data has
 // ties, so the quantile is interpolated inside the run of equal values as if each integer stood for
 // the unit interval around it (mid-rank); for tie-free data it is the order statistic.
 double quantile(std::span<float> samples, double q);

@@ -1,6 +1,8 @@
 #include "core/imaging/spots.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 
 #include "core/imaging/row_sums.h"
 
@@ -30,12 +32,20 @@ int SpotFinder::find(int i) {
 namespace {
 
 // First index in [x, n) whose value is (above = true) or is not (above = false) above the
-// threshold, n if none: eight at a time while none of the eight qualifies.
+// threshold, n if none: eight at a time (two 4-lane compares, GCC vector extensions) while none of
+// the eight qualifies. NaN is "not above" in both the lane and the scalar compare.
 int scan(const float* row, int x, int n, float threshold, bool above) {
+    typedef float F __attribute__((vector_size(16)));
+    typedef int I __attribute__((vector_size(16)));
+    const F t = {threshold, threshold, threshold, threshold};
     for (; x + 8 <= n; x += 8) {
-        int hits = 0;
-        for (int k = 0; k < 8; ++k) hits += (row[x + k] > threshold) == above;
-        if (hits) break;
+        F a, b;
+        std::memcpy(&a, row + x, sizeof a);
+        std::memcpy(&b, row + x + 4, sizeof b);
+        const I hit = above ? ((a > t) | (b > t)) : ~((a > t) & (b > t));
+        std::uint64_t word[2];
+        std::memcpy(word, &hit, sizeof word);
+        if (word[0] | word[1]) break;
     }
     while (x < n && (row[x] > threshold) != above) ++x;
     return x;

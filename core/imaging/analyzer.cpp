@@ -341,12 +341,46 @@ template <class T>
     for (int x = 0; x < w; ++x) out[x] = static_cast<float>(p[x]) - (row_bg + gx * ramp[x]);
 }
 
+// The window moments' row sums (row_sums.h) fused with materialize: the 8-block part of a row
+// segment, values computed in registers exactly as materialize writes them (patches applied),
+// accumulated per lane exactly as row_moments does; the caller reduces the lanes and the tail as
+// row_moments does, so the sums are bit-identical without the row ever being stored.
+template <class T>
+[[gnu::always_inline]] inline void moments_body(const T* __restrict p, int blocks, float row_bg, float gx,
+                                                const float* __restrict ramp, const float* __restrict xs,
+                                                const float* __restrict xs2, const Patch* patch,
+                                                const Patch* patch_end, int x0, float* __restrict lanes) {
+    typedef float F __attribute__((vector_size(32)));
+    typedef T R __attribute__((vector_size(8 * sizeof(T))));
+    F a0 = {}, a1 = {}, a2 = {};
+    while (patch < patch_end && patch->x < x0) ++patch;
+    for (int b = 0; b < blocks; ++b) {
+        const int i = 8 * b;
+        R raw;
+        F r, X, X2;
+        std::memcpy(&raw, p + i, sizeof raw);
+        std::memcpy(&r, ramp + i, sizeof r);
+        std::memcpy(&X, xs + i, sizeof X);
+        std::memcpy(&X2, xs2 + i, sizeof X2);
+        F v = __builtin_convertvector(raw, F) - (row_bg + gx * r);
+        for (; patch < patch_end && patch->x < x0 + i + 8; ++patch) v[patch->x - x0 - i] = patch->value;
+        a0 += v;
+        a1 += v * X;
+        a2 += v * X2;
+    }
+    std::memcpy(lanes, &a0, sizeof a0);
+    std::memcpy(lanes + 8, &a1, sizeof a1);
+    std::memcpy(lanes + 16, &a2, sizeof a2);
+}
+
 template <class T>
 struct IntKernels {
     int (*prefilter)(const T*, const T*, const T*, int, T, T*, int*);
     void (*convert)(const T*, int, float*);
     float (*subtract)(const T*, const float*, int, float, float, const float*, float*, unsigned, long*);
     void (*materialize)(const T*, int, float, float, const float*, float*);
+    void (*moments)(const T*, int, float, float, const float*, const float*, const float*, const Patch*,
+                    const Patch*, int, float*);
 };
 
 template <class T>
@@ -367,8 +401,13 @@ void materialize_portable(const T* p, int w, float row_bg, float gx, const float
     materialize_body<T>(p, w, row_bg, gx, ramp, out);
 }
 template <class T>
+void moments_portable(const T* p, int blocks, float row_bg, float gx, const float* ramp, const float* xs,
+                      const float* xs2, const Patch* patch, const Patch* patch_end, int x0, float* lanes) {
+    moments_body<T>(p, blocks, row_bg, gx, ramp, xs, xs2, patch, patch_end, x0, lanes);
+}
+template <class T>
 constexpr IntKernels<T> kPortable{&prefilter_portable<T>, &convert_portable<T>, &subtract_portable<T>,
-                                  &materialize_portable<T>};
+                                  &materialize_portable<T>, &moments_portable<T>};
 
 #if defined(__x86_64__) || defined(__i386__)
 #define ALIGND_IMAGING_AVX2 1
@@ -395,7 +434,15 @@ __attribute__((target("avx2"))) void materialize_avx2(const T* p, int w, float r
     materialize_body<T>(p, w, row_bg, gx, ramp, out);
 }
 template <class T>
-constexpr IntKernels<T> kAvx2{&prefilter_avx2<T>, &convert_avx2<T>, &subtract_avx2<T>, &materialize_avx2<T>};
+__attribute__((target("avx2"))) void moments_avx2(const T* p, int blocks, float row_bg, float gx,
+                                                  const float* ramp, const float* xs, const float* xs2,
+                                                  const Patch* patch, const Patch* patch_end, int x0,
+                                                  float* lanes) {
+    moments_body<T>(p, blocks, row_bg, gx, ramp, xs, xs2, patch, patch_end, x0, lanes);
+}
+template <class T>
+constexpr IntKernels<T> kAvx2{&prefilter_avx2<T>, &convert_avx2<T>, &subtract_avx2<T>, &materialize_avx2<T>,
+                              &moments_avx2<T>};
 #endif
 
 // Background b(x, y) = level + gx (x - xc) + gy (y - yc) in ROI-local coordinates.
@@ -473,6 +520,35 @@ struct Analyzer::Impl {
             if (p.x >= x0 && p.x < x0 + w) out[p.x - x0] = p.value;
         }
         return out;
+    }
+
+    // row_moments(work_row(y, x0, w), xs, xs2, w), bit for bit, without storing the row.
+    RowSums lazy_row_moments(int y, int x0, int w) {
+        const float row_bg = static_cast<float>(plane.at(0, y));
+        const float gx = static_cast<float>(plane.gx);
+        const Patch* pb = patches.data() + patch_begin[y];
+        const Patch* pe = patches.data() + patch_begin[y + 1];
+        const int blocks = w / 8;
+        alignas(32) float lanes[24];
+        if (frame->type == PixelType::u16)
+            k16.moments(raw_row<std::uint16_t>(y) + x0, blocks, row_bg, gx, ramp.data() + x0, xs.data(),
+                        xs2.data(), pb, pe, x0, lanes);
+        else
+            k8.moments(raw_row<std::uint8_t>(y) + x0, blocks, row_bg, gx, ramp.data() + x0, xs.data(),
+                       xs2.data(), pb, pe, x0, lanes);
+        using Lane = Eigen::Array<float, 8, 1>;
+        const Eigen::Map<const Lane> a0(lanes), a1(lanes + 8), a2(lanes + 16);
+        RowSums rs{a0.cast<double>().sum(), a1.cast<double>().sum(), a2.cast<double>().sum()};
+        const int tail = 8 * blocks;
+        if (tail < w) {
+            const float* v = work_row(y, x0 + tail, w - tail);
+            for (int i = tail; i < w; ++i) {
+                rs.s0 += v[i - tail];
+                rs.s1 += static_cast<double>(v[i - tail]) * xs[i];
+                rs.s2 += static_cast<double>(v[i - tail]) * xs2[i];
+            }
+        }
+        return rs;
     }
 
     template <class T>
@@ -668,16 +744,21 @@ Moments Analyzer::Impl::window_moments(const Rect& r, float threshold) {
     Eigen::Map<const Eigen::ArrayXf> X(xs.data(), w), X2(xs2.data(), w);
     double S0 = 0, Sx = 0, Sxx = 0, Sy = 0, Syy = 0, Sxy = 0;
     for (int y = r.y0; y < r.y1; ++y) {
-        Eigen::Map<const Eigen::ArrayXf> row(work_row(y, r.x0, w), w);
         double s0, s1, s2;
-        if (opt.threshold_moments) {
+        if (lazy && !opt.threshold_moments) {
+            const RowSums rs = lazy_row_moments(y, r.x0, w);
+            s0 = rs.s0;
+            s1 = rs.s1;
+            s2 = rs.s2;
+        } else if (opt.threshold_moments) {
+            Eigen::Map<const Eigen::ArrayXf> row(work_row(y, r.x0, w), w);
             const Eigen::ArrayXf::ConstantReturnType zero = Eigen::ArrayXf::Zero(w);
             const auto kept = (row > threshold).select(row, zero);
             s0 = kept.sum();
             s1 = (kept * X).sum();
             s2 = (kept * X2).sum();
         } else {
-            const RowSums rs = row_moments(row.data(), xs.data(), xs2.data(), w);
+            const RowSums rs = row_moments(work_row(y, r.x0, w), xs.data(), xs2.data(), w);
             s0 = rs.s0;
             s1 = rs.s1;
             s2 = rs.s2;

@@ -363,7 +363,13 @@ template <class T>
         std::memcpy(&X, xs + i, sizeof X);
         std::memcpy(&X2, xs2 + i, sizeof X2);
         F v = __builtin_convertvector(raw, F) - (row_bg + gx * r);
-        for (; patch < patch_end && patch->x < x0 + i + 8; ++patch) v[patch->x - x0 - i] = patch->value;
+        if (__builtin_expect(patch < patch_end && patch->x < x0 + i + 8, 0)) {
+            // Rare: through memory, so that v stays in a register on the common path.
+            float t[8];
+            std::memcpy(t, &v, sizeof t);
+            for (; patch < patch_end && patch->x < x0 + i + 8; ++patch) t[patch->x - x0 - i] = patch->value;
+            std::memcpy(&v, t, sizeof t);
+        }
         a0 += v;
         a1 += v * X;
         a2 += v * X2;

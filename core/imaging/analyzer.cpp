@@ -261,23 +261,48 @@ template <class T>
     }
     mid[0] = mid[1];
     mid[n + 1] = mid[n];
-    V k;
-    for (int i = 0; i < L; ++i) k[i] = kr;
+    V k, top;
+    for (int i = 0; i < L; ++i) {
+        k[i] = kr;
+        top[i] = std::numeric_limits<T>::max();
+    }
+    // up > k iff v > lo + k, down > k iff hi > v + k, the sums saturating at max(T) (where they
+    // saturate, up or down cannot exceed k): one add and one compare each.
+#define ALIGND_FLAG(flag, at)                                         \
+    ALIGND_LOAD(m0##flag, mid + (at));                                \
+    ALIGND_LOAD(m1##flag, mid + (at) + 1);                            \
+    ALIGND_LOAD(m2##flag, mid + (at) + 2);                            \
+    ALIGND_LOAD(v##flag, cur + (at));                                 \
+    const V lo01##flag = m0##flag < m1##flag ? m0##flag : m1##flag;   \
+    const V hi01##flag = m0##flag < m1##flag ? m1##flag : m0##flag;   \
+    const V lo##flag = lo01##flag < m2##flag ? lo01##flag : m2##flag; \
+    const V hi##flag = hi01##flag < m2##flag ? m2##flag : hi01##flag; \
+    const V lk##flag = lo##flag + k, vk##flag = v##flag + k;          \
+    const V lks##flag = lk##flag < lo##flag ? top : lk##flag;         \
+    const V vks##flag = vk##flag < v##flag ? top : vk##flag;          \
+    const auto flag = (v##flag > lks##flag) | (hi##flag > vks##flag)
+    auto any = [](const auto& f) {
+        std::uint64_t word[4];
+        static_assert(sizeof f == sizeof word);
+        std::memcpy(word, &f, sizeof word);
+        return (word[0] | word[1] | word[2] | word[3]) != 0;
+    };
     int count = 0;
     x = 0;
-    for (; x + L <= n; x += L) {
-        ALIGND_LOAD(m0, mid + x);
-        ALIGND_LOAD(m1, mid + x + 1);
-        ALIGND_LOAD(m2, mid + x + 2);
-        ALIGND_LOAD(v, cur + x);
-        const V lo01 = m0 < m1 ? m0 : m1, hi01 = m0 < m1 ? m1 : m0;
-        const V lo = lo01 < m2 ? lo01 : m2, hi = hi01 < m2 ? m2 : hi01;
-        const auto flag = ((v > lo) & ((v - lo) > k)) | ((hi > v) & ((hi - v) > k));
-        std::uint64_t word[4];
-        static_assert(sizeof flag == sizeof word);
-        std::memcpy(word, &flag, sizeof word);
-        if (word[0] | word[1] | word[2] | word[3]) blocks[count++] = x;
+    // Two vectors per test: candidates are rare, so the common case pays one test per 2 L pixels.
+    for (; x + 2 * L <= n; x += 2 * L) {
+        ALIGND_FLAG(fa, x);
+        ALIGND_FLAG(fb, x + L);
+        if (any(fa | fb)) {
+            if (any(fa)) blocks[count++] = x;
+            if (any(fb)) blocks[count++] = x + L;
+        }
     }
+    for (; x + L <= n; x += L) {
+        ALIGND_FLAG(fa, x);
+        if (any(fa)) blocks[count++] = x;
+    }
+#undef ALIGND_FLAG
     bool tail = false;
     for (int t = x; t < n; ++t) {
         const T lo = std::min(mid[t], std::min(mid[t + 1], mid[t + 2]));

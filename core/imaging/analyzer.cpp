@@ -180,12 +180,11 @@ struct Patch {
 // Gaussian of sigma >= 1.5 px never has a pixel 0.56 s above its neighbourhood median, nor one far
 // below it. Returns the replaced pixels; `sat` (may be null) loses the replaced ones, and
 // `saturated` (may be null) counts one less for each replaced pixel at or above sat_level;
-// `patches` (may be null) receives every replacement and `meds` (may be null) its median.
+// `patches` (may be null) receives every replacement, its column shifted by x_offset.
 int replace_outliers(const float* up, const float* cur, const float* down, const float* mid,
                      const int* blocks, int count, const float* ramp, int n, float row_bg, float gx, float kr,
                      float contrast, float* out, std::uint8_t* sat, float sat_level = 0,
-                     long* saturated = nullptr, std::vector<Patch>* patches = nullptr,
-                     std::vector<float>* meds = nullptr) {
+                     long* saturated = nullptr, std::vector<Patch>* patches = nullptr, int x_offset = 0) {
     const float half = 0.5f * contrast;
     int replaced = 0;
     for (int i = 0; i < count; ++i) {
@@ -205,8 +204,7 @@ int replace_outliers(const float* up, const float* cur, const float* down, const
                 ++replaced;
                 if (sat) sat[x] = 0;
                 if (saturated && v >= sat_level) --*saturated;
-                if (patches) patches->push_back(Patch{x, out[x]});
-                if (meds) meds->push_back(med);
+                if (patches) patches->push_back(Patch{x + x_offset, out[x]});
             }
         }
     }
@@ -219,15 +217,24 @@ int count_set(const std::uint8_t* __restrict flags, int n) {
     return count;
 }
 
-// The candidate pre-filter on raw integer rows (uint8, uint16 mono frames without a dark frame,
-// whose values are exact in float). Both outlier tests of candidate_margin need
-// up = v - lo > kr (hot) or down = hi - v > kr (dead), lo and hi the smallest and largest of the
-// three column medians; for integers up > kr iff up > floor(kr). So a block of pixels none of
-// which passes this integer test holds no candidate, and the float bound and the exact test run
-// only in the blocks it lists (a superset: the replaced set is the same). Min/max networks on 32
-// bytes of lanes (16 uint16 or 32 uint8) per operation, med3 = max(min(a, b), min(max(a, b), c)).
-// Writes the column medians (mid[X] of column X - 1, edges replicated) and the first pixel of
-// every flagged block of 32 / sizeof(T) pixels; returns how many.
+// The integer pass over one row of a uint8/uint16 mono frame without a dark frame (values exact in
+// float), in one kernel: the candidate pre-filter, the background-subtracted row, its maximum and
+// the saturation count.
+//
+// Pre-filter: both outlier tests of candidate_margin need up = v - lo > kr (hot) or
+// down = hi - v > kr (dead), lo and hi the smallest and largest of the three column medians; for
+// integers up > kr iff up > floor(kr). So a block of pixels none of which passes this integer test
+// holds no candidate, and the float bound and the exact test run only in the blocks it lists (a
+// superset: the replaced set is the same). Min/max networks on 32 bytes of lanes (16 uint16 or 32
+// uint8) per operation, med3 = max(min(a, b), min(max(a, b), c)); up > k iff v > lo + k and
+// down > k iff hi > v + k, the sums saturating at max(T) (where they saturate, up or down cannot
+// exceed k). `mid` receives the integer column medians (mid[X] of column X - 1, edges
+// replicated), `blocks` the first pixel of every flagged block of 32 / sizeof(T) pixels.
+//
+// The row: out = float(v) - (b_row + gx x), the float path's expression. The returned maximum is
+// over the unflagged blocks only (-inf if none): the caller adds the flagged blocks' maxima after
+// their replacements. Saturation: v >= level in float iff v >= sat_from for integers (sat_from >
+// max(T) when none can be).
 template <class T>
 struct Lanes {
     typedef T type __attribute__((vector_size(32)));
@@ -235,127 +242,107 @@ struct Lanes {
 };
 
 template <class T>
-[[gnu::always_inline]] inline int prefilter_body(const T* __restrict up, const T* __restrict cur,
-                                                 const T* __restrict down, int n, T kr, T* __restrict mid,
-                                                 int* blocks) {
+[[gnu::always_inline]] inline float pass_body(const T* __restrict up, const T* __restrict cur,
+                                              const T* __restrict down, int n, bool reject, T kr,
+                                              T* __restrict mid, int* blocks, int* block_count, float row_bg,
+                                              float gx, const float* __restrict ramp, float* __restrict out,
+                                              unsigned sat_from, long* saturated) {
     using V = typename Lanes<T>::type;
     constexpr int L = Lanes<T>::count;
+    typedef float F __attribute__((vector_size(32)));
+    typedef T R __attribute__((vector_size(8 * sizeof(T))));
     // Loads by memcpy into locals: no function returns a 32-byte vector (that would change the
     // ABI of the portable build).
 #define ALIGND_LOAD(var, ptr) \
     V var;                    \
     std::memcpy(&var, ptr, sizeof var)
+    constexpr float kLow = -std::numeric_limits<float>::infinity();
     int x = 0;
-    for (; x + L <= n; x += L) {
-        ALIGND_LOAD(a, up + x);
-        ALIGND_LOAD(b, cur + x);
-        ALIGND_LOAD(c, down + x);
-        const V l = a < b ? a : b, h = a < b ? b : a;
-        const V hc = h < c ? h : c;
-        const V m = l < hc ? hc : l;
-        std::memcpy(mid + 1 + x, &m, sizeof m);
+    if (reject) {
+        for (; x + L <= n; x += L) {
+            ALIGND_LOAD(a, up + x);
+            ALIGND_LOAD(b, cur + x);
+            ALIGND_LOAD(c, down + x);
+            const V l = a < b ? a : b, h = a < b ? b : a;
+            const V hc = h < c ? h : c;
+            const V m = l < hc ? hc : l;
+            std::memcpy(mid + 1 + x, &m, sizeof m);
+        }
+        for (; x < n; ++x) {
+            const T a = up[x], b = cur[x], c = down[x];
+            mid[1 + x] = std::max(std::min(a, b), std::min(std::max(a, b), c));
+        }
+        mid[0] = mid[1];
+        mid[n + 1] = mid[n];
     }
-    for (; x < n; ++x) {
-        const T a = up[x], b = cur[x], c = down[x];
-        mid[1 + x] = std::max(std::min(a, b), std::min(std::max(a, b), c));
-    }
-    mid[0] = mid[1];
-    mid[n + 1] = mid[n];
     V k, top;
     for (int i = 0; i < L; ++i) {
         k[i] = kr;
         top[i] = std::numeric_limits<T>::max();
     }
-    // up > k iff v > lo + k, down > k iff hi > v + k, the sums saturating at max(T) (where they
-    // saturate, up or down cannot exceed k): one add and one compare each.
-#define ALIGND_FLAG(flag, at)                                         \
-    ALIGND_LOAD(m0##flag, mid + (at));                                \
-    ALIGND_LOAD(m1##flag, mid + (at) + 1);                            \
-    ALIGND_LOAD(m2##flag, mid + (at) + 2);                            \
-    ALIGND_LOAD(v##flag, cur + (at));                                 \
-    const V lo01##flag = m0##flag < m1##flag ? m0##flag : m1##flag;   \
-    const V hi01##flag = m0##flag < m1##flag ? m1##flag : m0##flag;   \
-    const V lo##flag = lo01##flag < m2##flag ? lo01##flag : m2##flag; \
-    const V hi##flag = hi01##flag < m2##flag ? m2##flag : hi01##flag; \
-    const V lk##flag = lo##flag + k, vk##flag = v##flag + k;          \
-    const V lks##flag = lk##flag < lo##flag ? top : lk##flag;         \
-    const V vks##flag = vk##flag < v##flag ? top : vk##flag;          \
-    const auto flag = (v##flag > lks##flag) | (hi##flag > vks##flag)
-    auto any = [](const auto& f) {
-        std::uint64_t word[4];
-        static_assert(sizeof f == sizeof word);
-        std::memcpy(word, &f, sizeof word);
-        return (word[0] | word[1] | word[2] | word[3]) != 0;
-    };
+    F fmax;
+    for (int i = 0; i < 8; ++i) fmax[i] = kLow;
     int count = 0;
     x = 0;
-    // Two vectors per test: candidates are rare, so the common case pays one test per 2 L pixels.
-    for (; x + 2 * L <= n; x += 2 * L) {
-        ALIGND_FLAG(fa, x);
-        ALIGND_FLAG(fb, x + L);
-        if (any(fa | fb)) {
-            if (any(fa)) blocks[count++] = x;
-            if (any(fb)) blocks[count++] = x + L;
+    for (; x + L <= n; x += L) {
+        F bmax = fmax;
+        for (int c = 0; c < L; c += 8) {
+            R raw;
+            F r;
+            std::memcpy(&raw, cur + x + c, sizeof raw);
+            std::memcpy(&r, ramp + x + c, sizeof r);
+            const F v = __builtin_convertvector(raw, F) - (row_bg + gx * r);
+            std::memcpy(out + x + c, &v, sizeof v);
+            bmax = bmax < v ? v : bmax;
+        }
+        bool flagged = false;
+        if (reject) {
+            ALIGND_LOAD(m0, mid + x);
+            ALIGND_LOAD(m1, mid + x + 1);
+            ALIGND_LOAD(m2, mid + x + 2);
+            ALIGND_LOAD(v, cur + x);
+            const V lo01 = m0 < m1 ? m0 : m1, hi01 = m0 < m1 ? m1 : m0;
+            const V lo = lo01 < m2 ? lo01 : m2, hi = hi01 < m2 ? m2 : hi01;
+            const V lk = lo + k, vk = v + k;
+            const V lks = lk < lo ? top : lk, vks = vk < v ? top : vk;
+            const auto flag = (v > lks) | (hi > vks);
+            std::uint64_t word[4];
+            static_assert(sizeof flag == sizeof word);
+            std::memcpy(word, &flag, sizeof word);
+            flagged = (word[0] | word[1] | word[2] | word[3]) != 0;
+        }
+        if (flagged)
+            blocks[count++] = x;
+        else
+            fmax = bmax;
+    }
+    float row_max = kLow;
+    for (int i = 0; i < 8; ++i) row_max = std::max(row_max, fmax[i]);
+    bool tail = false;
+    float tail_max = kLow;
+    for (int t = x; t < n; ++t) {
+        out[t] = static_cast<float>(cur[t]) - (row_bg + gx * ramp[t]);
+        tail_max = std::max(tail_max, out[t]);
+        if (reject) {
+            const T lo = std::min(mid[t], std::min(mid[t + 1], mid[t + 2]));
+            const T hi = std::max(mid[t], std::max(mid[t + 1], mid[t + 2]));
+            const T v = cur[t];
+            tail = tail || (v > lo && static_cast<T>(v - lo) > kr) || (hi > v && static_cast<T>(hi - v) > kr);
         }
     }
-    for (; x + L <= n; x += L) {
-        ALIGND_FLAG(fa, x);
-        if (any(fa)) blocks[count++] = x;
-    }
-#undef ALIGND_FLAG
-    bool tail = false;
-    for (int t = x; t < n; ++t) {
-        const T lo = std::min(mid[t], std::min(mid[t + 1], mid[t + 2]));
-        const T hi = std::max(mid[t], std::max(mid[t + 1], mid[t + 2]));
-        const T v = cur[t];
-        tail = tail || (v > lo && static_cast<T>(v - lo) > kr) || (hi > v && static_cast<T>(hi - v) > kr);
-    }
-    if (tail) blocks[count++] = x;
-    return count;
-#undef ALIGND_LOAD
-}
-
-// The rest of the integer fast path's per-row work, written so the compiler vectorizes it (and
-// compiled twice, as the pre-filter): the raw row converted into the padded float ring (exact),
-// the background-subtracted row (the same float expression as the general path), its maximum, and
-// the pixels at or above the saturation level, compared as integers (v >= level in float iff
-// v >= sat_from for integers; sat_from > max(T) when none can be).
-template <class T>
-[[gnu::always_inline]] inline void convert_body(const T* __restrict p, int n, float* __restrict ring) {
-    for (int x = 0; x < n; ++x) ring[x + 1] = static_cast<float>(p[x]);
-    ring[0] = ring[1];
-    ring[n + 1] = ring[n];
-}
-
-template <class T>
-[[gnu::always_inline]] inline float subtract_body(const T* __restrict p, const float* __restrict cur, int n,
-                                                  float row_bg, float gx, const float* __restrict ramp,
-                                                  float* __restrict out, unsigned sat_from, long* saturated) {
-    typedef float F __attribute__((vector_size(32)));
-    F top;
-    for (int k = 0; k < 8; ++k) top[k] = -std::numeric_limits<float>::infinity();
-    int x = 0;
-    for (; x + 8 <= n; x += 8) {
-        F c, r;
-        std::memcpy(&c, cur + x + 1, sizeof c);
-        std::memcpy(&r, ramp + x, sizeof r);
-        const F v = c - (row_bg + gx * r);
-        std::memcpy(out + x, &v, sizeof v);
-        top = top < v ? v : top;
-    }
-    float row_max = -std::numeric_limits<float>::infinity();
-    for (int k = 0; k < 8; ++k) row_max = std::max(row_max, top[k]);
-    for (; x < n; ++x) {
-        out[x] = cur[x + 1] - (row_bg + gx * ramp[x]);
-        row_max = std::max(row_max, out[x]);
-    }
+    if (tail)
+        blocks[count++] = x;
+    else
+        row_max = std::max(row_max, tail_max);
+    *block_count = count;
     if (saturated && sat_from <= std::numeric_limits<T>::max()) {
         const T from = static_cast<T>(sat_from);
-        int count = 0;
-        for (int i = 0; i < n; ++i) count += p[i] >= from;
-        *saturated += count;
+        int sat = 0;
+        for (int i = 0; i < n; ++i) sat += cur[i] >= from;
+        *saturated += sat;
     }
     return row_max;
+#undef ALIGND_LOAD
 }
 
 // A row of the working frame recomputed from the raw row: the same float expression as the pass
@@ -406,75 +393,43 @@ template <class T>
 
 template <class T>
 struct IntKernels {
-    int (*prefilter)(const T*, const T*, const T*, int, T, T*, int*);
-    void (*convert)(const T*, int, float*);
-    float (*subtract)(const T*, const float*, int, float, float, const float*, float*, unsigned, long*);
+    float (*pass)(const T*, const T*, const T*, int, bool, T, T*, int*, int*, float, float, const float*,
+                  float*, unsigned, long*);
     void (*materialize)(const T*, int, float, float, const float*, float*);
     void (*moments)(const T*, int, float, float, const float*, const float*, const float*, const Patch*,
                     const Patch*, int, float*);
 };
 
-template <class T>
-int prefilter_portable(const T* up, const T* cur, const T* down, int n, T kr, T* mid, int* blocks) {
-    return prefilter_body<T>(up, cur, down, n, kr, mid, blocks);
-}
-template <class T>
-void convert_portable(const T* p, int n, float* ring) {
-    convert_body<T>(p, n, ring);
-}
-template <class T>
-float subtract_portable(const T* p, const float* cur, int n, float row_bg, float gx, const float* ramp,
-                        float* out, unsigned sat_from, long* saturated) {
-    return subtract_body<T>(p, cur, n, row_bg, gx, ramp, out, sat_from, saturated);
-}
-template <class T>
-void materialize_portable(const T* p, int w, float row_bg, float gx, const float* ramp, float* out) {
-    materialize_body<T>(p, w, row_bg, gx, ramp, out);
-}
-template <class T>
-void moments_portable(const T* p, int blocks, float row_bg, float gx, const float* ramp, const float* xs,
-                      const float* xs2, const Patch* patch, const Patch* patch_end, int x0, float* lanes) {
-    moments_body<T>(p, blocks, row_bg, gx, ramp, xs, xs2, patch, patch_end, x0, lanes);
-}
-template <class T>
-constexpr IntKernels<T> kPortable{&prefilter_portable<T>, &convert_portable<T>, &subtract_portable<T>,
-                                  &materialize_portable<T>, &moments_portable<T>};
+// Each kernel's body compiled for the build's baseline and (x86) for AVX2: GCC vectorizes the
+// vector-extension code for the function's own target; no FMA, so float results are identical.
+#define ALIGND_KERNELS(suffix, attr)                                                                         \
+    template <class T>                                                                                       \
+    attr float pass_##suffix(const T* up, const T* cur, const T* down, int n, bool reject, T kr, T* mid,     \
+                             int* blocks, int* count, float row_bg, float gx, const float* ramp, float* out, \
+                             unsigned sat_from, long* saturated) {                                           \
+        return pass_body<T>(up, cur, down, n, reject, kr, mid, blocks, count, row_bg, gx, ramp, out,         \
+                            sat_from, saturated);                                                            \
+    }                                                                                                        \
+    template <class T>                                                                                       \
+    attr void materialize_##suffix(const T* p, int w, float row_bg, float gx, const float* ramp,             \
+                                   float* out) {                                                             \
+        materialize_body<T>(p, w, row_bg, gx, ramp, out);                                                    \
+    }                                                                                                        \
+    template <class T>                                                                                       \
+    attr void moments_##suffix(const T* p, int blocks, float row_bg, float gx, const float* ramp,            \
+                               const float* xs, const float* xs2, const Patch* patch,                        \
+                               const Patch* patch_end, int x0, float* lanes) {                               \
+        moments_body<T>(p, blocks, row_bg, gx, ramp, xs, xs2, patch, patch_end, x0, lanes);                  \
+    }                                                                                                        \
+    template <class T>                                                                                       \
+    constexpr IntKernels<T> k_##suffix{&pass_##suffix<T>, &materialize_##suffix<T>, &moments_##suffix<T>};
 
+ALIGND_KERNELS(portable, )
 #if defined(__x86_64__) || defined(__i386__)
 #define ALIGND_IMAGING_AVX2 1
-// The same source compiled for AVX2 (selected at run time in the Analyzer): integer min/max,
-// compare and convert on 256-bit registers; no FMA, so float results are bit-identical.
-template <class T>
-__attribute__((target("avx2"))) int prefilter_avx2(const T* up, const T* cur, const T* down, int n, T kr,
-                                                   T* mid, int* blocks) {
-    return prefilter_body<T>(up, cur, down, n, kr, mid, blocks);
-}
-template <class T>
-__attribute__((target("avx2"))) void convert_avx2(const T* p, int n, float* ring) {
-    convert_body<T>(p, n, ring);
-}
-template <class T>
-__attribute__((target("avx2"))) float subtract_avx2(const T* p, const float* cur, int n, float row_bg,
-                                                    float gx, const float* ramp, float* out,
-                                                    unsigned sat_from, long* saturated) {
-    return subtract_body<T>(p, cur, n, row_bg, gx, ramp, out, sat_from, saturated);
-}
-template <class T>
-__attribute__((target("avx2"))) void materialize_avx2(const T* p, int w, float row_bg, float gx,
-                                                      const float* ramp, float* out) {
-    materialize_body<T>(p, w, row_bg, gx, ramp, out);
-}
-template <class T>
-__attribute__((target("avx2"))) void moments_avx2(const T* p, int blocks, float row_bg, float gx,
-                                                  const float* ramp, const float* xs, const float* xs2,
-                                                  const Patch* patch, const Patch* patch_end, int x0,
-                                                  float* lanes) {
-    moments_body<T>(p, blocks, row_bg, gx, ramp, xs, xs2, patch, patch_end, x0, lanes);
-}
-template <class T>
-constexpr IntKernels<T> kAvx2{&prefilter_avx2<T>, &convert_avx2<T>, &subtract_avx2<T>, &materialize_avx2<T>,
-                              &moments_avx2<T>};
+ALIGND_KERNELS(avx2, __attribute__((target("avx2"))))
 #endif
+#undef ALIGND_KERNELS
 
 // Background b(x, y) = level + gx (x - xc) + gy (y - yc) in ROI-local coordinates.
 struct Plane {
@@ -508,16 +463,16 @@ struct Analyzer::Impl {
     std::vector<int> int_blocks;            // blocks of the integer pre-filter holding a candidate
     std::vector<std::uint16_t> mid16;       // integer column medians (uint16 frames)
     std::vector<std::uint8_t> mid8;         // integer column medians (uint8 frames)
-    IntKernels<std::uint16_t> k16 = kPortable<std::uint16_t>;
-    IntKernels<std::uint8_t> k8 = kPortable<std::uint8_t>;
+    IntKernels<std::uint16_t> k16 = k_portable<std::uint16_t>;
+    IntKernels<std::uint8_t> k8 = k_portable<std::uint8_t>;
 
     void select_kernels(Analyzer::Kernels k) {
-        k16 = kPortable<std::uint16_t>;
-        k8 = kPortable<std::uint8_t>;
+        k16 = k_portable<std::uint16_t>;
+        k8 = k_portable<std::uint8_t>;
 #ifdef ALIGND_IMAGING_AVX2
         if (k == Analyzer::Kernels::best && __builtin_cpu_supports("avx2")) {
-            k16 = kAvx2<std::uint16_t>;
-            k8 = kAvx2<std::uint8_t>;
+            k16 = k_avx2<std::uint16_t>;
+            k8 = k_avx2<std::uint8_t>;
         }
 #else
         (void)k;
@@ -529,7 +484,6 @@ struct Analyzer::Impl {
     Plane plane;                   // the background of this frame
     std::vector<float> line;       // the pass's current row
     std::vector<float> row_buf;    // work_row's output
-    std::vector<float> meds;       // the replacing medians, as patches
     std::vector<Patch> patches;    // replaced pixels, by row
     std::vector<int> patch_begin;  // row y's patches: [patch_begin[y], patch_begin[y + 1])
 
@@ -561,6 +515,17 @@ struct Analyzer::Impl {
         const Patch* pe = patches.data() + patch_begin[y + 1];
         const int blocks = w / 8;
         alignas(32) float lanes[24];
+        // The window's rows are 1-4 kB apart from one another in the frame: the hardware prefetcher
+        // restarts on each, so the next row's segment is requested while this one is summed.
+        if (y + 1 < m) {
+            const char* next =
+                static_cast<const char*>(frame->data) +
+                (static_cast<std::size_t>(ry + y + 1) * static_cast<std::size_t>(frame->width) +
+                 static_cast<std::size_t>(rx + x0)) *
+                    bytes_per_sample(frame->type);
+            const std::size_t bytes = static_cast<std::size_t>(w) * bytes_per_sample(frame->type);
+            for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(next + b);
+        }
         if (frame->type == PixelType::u16)
             k16.moments(raw_row<std::uint16_t>(y) + x0, blocks, row_bg, gx, ramp.data() + x0, xs.data(),
                         xs2.data(), pb, pe, x0, lanes);
@@ -1003,8 +968,6 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
         patches.clear();
         // Room for 1.6 % replaced pixels (or 4096) up front: growth after warm-up would allocate.
         patches.reserve(std::max<std::size_t>(4096, npix / 64));
-        meds.clear();
-        meds.reserve(patches.capacity());
     } else {
         work.resize(npix);
     }
@@ -1061,45 +1024,39 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
             mid.resize(static_cast<std::size_t>(n) + 2);
         }
         constexpr int span = 32 / sizeof(T);
-        K.convert(raw_row<T>(0), n, ring[0].data());
+        // Float copies of a flagged block's three rows, columns x0 - 1 .. x1 (edges replicated), in
+        // the ring layout the float bound and replace_outliers read (index i = column x0 - 1 + i).
+        float lu[span + 2], lc[span + 2], ld[span + 2], lmid[span + 2], lout[span];
         for (int y = 0; y < m; ++y) {
-            if (y + 1 < m) K.convert(raw_row<T>(y + 1), n, ring[(y + 1) % 3].data());
-            const float* up = ring[(y > 0 ? y - 1 : 0) % 3].data();
-            const float* cur = ring[y % 3].data();
-            const float* down = ring[(y + 1 < m ? y + 1 : y) % 3].data();
+            const T* up = raw_row<T>(y > 0 ? y - 1 : 0);
+            const T* cur = raw_row<T>(y);
+            const T* down = raw_row<T>(y + 1 < m ? y + 1 : y);
             float* out = line.data();
             patch_begin[static_cast<std::size_t>(y)] = static_cast<int>(patches.size());
             const float row_bg = static_cast<float>(bg.at(0, y));
             const float gx = static_cast<float>(bg.gx);
-            // Replacements first; their medians go into the ring row for the subtraction only (the
-            // next rows' medians need the raw values back), so one subtraction gives the cleaned
-            // row and its maximum.
-            float* ring_cur = ring[y % 3].data();
-            const std::size_t first = patches.size();
-            if (reject_int) {
-                const int blocks =
-                    K.prefilter(raw_row<T>(y > 0 ? y - 1 : 0), raw_row<T>(y),
-                                raw_row<T>(y + 1 < m ? y + 1 : y), n, kr_int, mid.data(), int_blocks.data());
-                for (int i = 0; i < blocks; ++i) {
-                    // The float column medians this block's bound reads (mid[x .. x + span + 1]).
-                    const int x0 = int_blocks[i], x1 = std::min(n, x0 + span);
-                    column_median(up + x0, cur + x0, down + x0, x1 + 2 - x0, col_mid.data() + x0);
-                    // The float bound in 8-lane blocks (its out values are overwritten below).
-                    const int sub =
-                        subtract_and_flag(cur + x0, col_mid.data() + x0, ramp.data() + x0, x1 - x0, row_bg,
-                                          gx, kr, contrast, out + x0, flag_blocks.data());
-                    for (int k = 0; k < sub; ++k) flag_blocks[k] += x0;
-                    rejected += replace_outliers(up, cur, down, col_mid.data(), flag_blocks.data(), sub,
-                                                 ramp.data(), n, row_bg, gx, kr, contrast, out, nullptr,
-                                                 level, check_sat ? &saturated : nullptr, &patches, &meds);
+            int blocks = 0;
+            float row_max =
+                K.pass(up, cur, down, n, reject_int, kr_int, mid.data(), int_blocks.data(), &blocks, row_bg,
+                       gx, ramp.data(), out, sat_from, check_sat ? &saturated : nullptr);
+            for (int i = 0; i < blocks; ++i) {
+                const int x0 = int_blocks[i], x1 = std::min(n, x0 + span), w = x1 - x0;
+                for (int c = 0; c < w + 2; ++c) {
+                    const int xx = std::clamp(x0 - 1 + c, 0, n - 1);
+                    lu[c] = static_cast<float>(up[xx]);
+                    lc[c] = static_cast<float>(cur[xx]);
+                    ld[c] = static_cast<float>(down[xx]);
                 }
+                column_median(lu, lc, ld, w + 2, lmid);
+                // The float bound in 8-lane blocks, then the exact test on its candidates; both
+                // index the block from x0 (ramp and out shifted alike, patches shifted back).
+                const int sub = subtract_and_flag(lc, lmid, ramp.data() + x0, w, row_bg, gx, kr, contrast,
+                                                  lout, flag_blocks.data());
+                rejected += replace_outliers(lu, lc, ld, lmid, flag_blocks.data(), sub, ramp.data() + x0, w,
+                                             row_bg, gx, kr, contrast, out + x0, nullptr, level,
+                                             check_sat ? &saturated : nullptr, &patches, x0);
+                for (int x = x0; x < x1; ++x) row_max = std::max(row_max, out[x]);
             }
-            // out = cur - b: at a replaced pixel med - b, the value replace_outliers patched in.
-            for (std::size_t i = first; i < patches.size(); ++i) ring_cur[patches[i].x + 1] = meds[i];
-            const float row_max = K.subtract(raw_row<T>(y), cur, n, row_bg, gx, ramp.data(), out, sat_from,
-                                             check_sat ? &saturated : nullptr);
-            for (std::size_t i = first; i < patches.size(); ++i)
-                ring_cur[patches[i].x + 1] = static_cast<float>(raw_row<T>(y)[patches[i].x]);
             finish_row(y, row_max, out);
         }
         patch_begin[static_cast<std::size_t>(m)] = static_cast<int>(patches.size());

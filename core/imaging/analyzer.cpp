@@ -228,8 +228,13 @@ int count_set(const std::uint8_t* __restrict flags, int n) {
 // superset: the replaced set is the same). Min/max networks on 32 bytes of lanes (16 uint16 or 32
 // uint8) per operation, med3 = max(min(a, b), min(max(a, b), c)); up > k iff v > lo + k and
 // down > k iff hi > v + k, the sums saturating at max(T) (where they saturate, up or down cannot
-// exceed k). `mid` receives the integer column medians (mid[X] of column X - 1, edges
-// replicated), `blocks` the first pixel of every flagged block of 32 / sizeof(T) pixels.
+// exceed k). The contrast terms bound too, when shift >= 0: with b <= B on the row (B an integer)
+// and 2^-shift <= c, c (lo - b) >= 2^-shift (lo - B), so a hot pixel has up > ((lo - B) >> shift) - 1
+// and a dead one down > ((lo - B) >> (shift + 1)) - 1 (floors; the - 1 covers the float rounding
+// of c (lo - b), well under a count). This keeps a bright beam's photon noise (above kr, far below
+// the contrast) out of the flagged blocks. `mid` receives the integer column medians (mid[X] of
+// column X - 1, edges replicated), `blocks` the first pixel of every flagged block of 32 / sizeof(T)
+// pixels.
 //
 // The row: out = float(v) - (b_row + gx x), the float path's expression. The returned maximum is
 // over the unflagged blocks only (-inf if none): the caller adds the flagged blocks' maxima after
@@ -243,10 +248,10 @@ struct Lanes {
 
 template <class T>
 [[gnu::always_inline]] inline float pass_body(const T* __restrict up, const T* __restrict cur,
-                                              const T* __restrict down, int n, bool reject, T kr,
-                                              T* __restrict mid, int* blocks, int* block_count, float row_bg,
-                                              float gx, const float* __restrict ramp, float* __restrict out,
-                                              unsigned sat_from, long* saturated) {
+                                              const T* __restrict down, int n, bool reject, T kr, T bmax,
+                                              int shift, T* __restrict mid, int* blocks, int* block_count,
+                                              float row_bg, float gx, const float* __restrict ramp,
+                                              float* __restrict out, unsigned sat_from, long* saturated) {
     using V = typename Lanes<T>::type;
     constexpr int L = Lanes<T>::count;
     typedef float F __attribute__((vector_size(32)));
@@ -275,11 +280,16 @@ template <class T>
         mid[0] = mid[1];
         mid[n + 1] = mid[n];
     }
-    V k, top;
+    V k, top, B, one, zero;
     for (int i = 0; i < L; ++i) {
         k[i] = kr;
         top[i] = std::numeric_limits<T>::max();
+        B[i] = bmax;
+        one[i] = 1;
+        zero[i] = 0;
     }
+    const bool contrast = shift >= 0;
+    const int sh = contrast ? shift : 0;
     F fmax;
     for (int i = 0; i < 8; ++i) fmax[i] = kLow;
     int count = 0;
@@ -303,7 +313,15 @@ template <class T>
             ALIGND_LOAD(v, cur + x);
             const V lo01 = m0 < m1 ? m0 : m1, hi01 = m0 < m1 ? m1 : m0;
             const V lo = lo01 < m2 ? lo01 : m2, hi = hi01 < m2 ? m2 : hi01;
-            const V lk = lo + k, vk = v + k;
+            V th = k, td = k;
+            if (contrast) {
+                const V level = lo > B ? lo - B : zero;
+                const V lh = level >> sh, ld = level >> (sh + 1);
+                const V lh1 = lh > one ? lh - one : zero, ld1 = ld > one ? ld - one : zero;
+                th = lh1 > k ? lh1 : k;
+                td = ld1 > k ? ld1 : k;
+            }
+            const V lk = lo + th, vk = v + td;
             const V lks = lk < lo ? top : lk, vks = vk < v ? top : vk;
             const auto flag = (v > lks) | (hi > vks);
             std::uint64_t word[4];
@@ -393,8 +411,8 @@ template <class T>
 
 template <class T>
 struct IntKernels {
-    float (*pass)(const T*, const T*, const T*, int, bool, T, T*, int*, int*, float, float, const float*,
-                  float*, unsigned, long*);
+    float (*pass)(const T*, const T*, const T*, int, bool, T, T, int, T*, int*, int*, float, float,
+                  const float*, float*, unsigned, long*);
     void (*materialize)(const T*, int, float, float, const float*, float*);
     void (*moments)(const T*, int, float, float, const float*, const float*, const float*, const Patch*,
                     const Patch*, int, float*);
@@ -404,11 +422,11 @@ struct IntKernels {
 // vector-extension code for the function's own target; no FMA, so float results are identical.
 #define ALIGND_KERNELS(suffix, attr)                                                                         \
     template <class T>                                                                                       \
-    attr float pass_##suffix(const T* up, const T* cur, const T* down, int n, bool reject, T kr, T* mid,     \
-                             int* blocks, int* count, float row_bg, float gx, const float* ramp, float* out, \
-                             unsigned sat_from, long* saturated) {                                           \
-        return pass_body<T>(up, cur, down, n, reject, kr, mid, blocks, count, row_bg, gx, ramp, out,         \
-                            sat_from, saturated);                                                            \
+    attr float pass_##suffix(const T* up, const T* cur, const T* down, int n, bool reject, T kr, T bmax,     \
+                             int shift, T* mid, int* blocks, int* count, float row_bg, float gx,             \
+                             const float* ramp, float* out, unsigned sat_from, long* saturated) {            \
+        return pass_body<T>(up, cur, down, n, reject, kr, bmax, shift, mid, blocks, count, row_bg, gx, ramp, \
+                            out, sat_from, saturated);                                                       \
     }                                                                                                        \
     template <class T>                                                                                       \
     attr void materialize_##suffix(const T* p, int w, float row_bg, float gx, const float* ramp,             \
@@ -1024,6 +1042,15 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
             mid.resize(static_cast<std::size_t>(n) + 2);
         }
         constexpr int span = 32 / sizeof(T);
+        // 2^-shift <= contrast (the float the bound uses), shift + 1 below the lane width; -1: no
+        // contrast term (contrast 0 or tiny).
+        int shift = -1;
+        if (contrast > 0) {
+            shift = 0;
+            while (shift < 8 * static_cast<int>(sizeof(T)) - 2 && std::ldexp(1.0f, -shift) > contrast)
+                ++shift;
+            if (std::ldexp(1.0f, -shift) > contrast) shift = -1;
+        }
         // Float copies of a flagged block's three rows, columns x0 - 1 .. x1 (edges replicated), in
         // the ring layout the float bound and replace_outliers read (index i = column x0 - 1 + i).
         float lu[span + 2], lc[span + 2], ld[span + 2], lmid[span + 2], lout[span];
@@ -1035,10 +1062,15 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
             patch_begin[static_cast<std::size_t>(y)] = static_cast<int>(patches.size());
             const float row_bg = static_cast<float>(bg.at(0, y));
             const float gx = static_cast<float>(bg.gx);
+            // The largest background of the row, at one of its ends (rounding is monotone).
+            const double b_top = std::ceil(std::max(static_cast<double>(row_bg + gx * ramp[0]),
+                                                    static_cast<double>(row_bg + gx * ramp[n - 1])));
+            const bool row_contrast = shift >= 0 && b_top <= kMax;
+            const T bmax = static_cast<T>(std::max(0.0, row_contrast ? b_top : 0.0));
             int blocks = 0;
-            float row_max =
-                K.pass(up, cur, down, n, reject_int, kr_int, mid.data(), int_blocks.data(), &blocks, row_bg,
-                       gx, ramp.data(), out, sat_from, check_sat ? &saturated : nullptr);
+            float row_max = K.pass(up, cur, down, n, reject_int, kr_int, bmax, row_contrast ? shift : -1,
+                                   mid.data(), int_blocks.data(), &blocks, row_bg, gx, ramp.data(), out,
+                                   sat_from, check_sat ? &saturated : nullptr);
             for (int i = 0; i < blocks; ++i) {
                 const int x0 = int_blocks[i], x1 = std::min(n, x0 + span), w = x1 - x0;
                 for (int c = 0; c < w + 2; ++c) {

@@ -1058,6 +1058,12 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
             const T* up = raw_row<T>(y > 0 ? y - 1 : 0);
             const T* cur = raw_row<T>(y);
             const T* down = raw_row<T>(y + 1 < m ? y + 1 : y);
+            // The row after next, requested now: the pass is bound by the frame's first read.
+            if (y + 2 < m) {
+                const char* ahead = reinterpret_cast<const char*>(raw_row<T>(y + 2));
+                for (std::size_t b = 0; b < static_cast<std::size_t>(n) * sizeof(T); b += 64)
+                    __builtin_prefetch(ahead + b);
+            }
             float* out = line.data();
             patch_begin[static_cast<std::size_t>(y)] = static_cast<int>(patches.size());
             const float row_bg = static_cast<float>(bg.at(0, y));

@@ -251,7 +251,8 @@ template <class T>
                                               const T* __restrict down, int n, bool reject, T kr, T bmax,
                                               int shift, T* __restrict mid, int* blocks, int* block_count,
                                               float row_bg, float gx, const float* __restrict ramp,
-                                              float* __restrict out, unsigned sat_from, long* saturated) {
+                                              bool write_out, float* __restrict out, unsigned sat_from,
+                                              long* saturated) {
     using V = typename Lanes<T>::type;
     constexpr int L = Lanes<T>::count;
     typedef float F __attribute__((vector_size(32)));
@@ -292,18 +293,26 @@ template <class T>
     const int sh = contrast ? shift : 0;
     F fmax;
     for (int i = 0; i < 8; ++i) fmax[i] = kLow;
+    V imax = zero;
+    bool seen = false;  // an unflagged block went into imax
     int count = 0;
     x = 0;
     for (; x + L <= n; x += L) {
         F bmax = fmax;
-        for (int c = 0; c < L; c += 8) {
-            R raw;
-            F r;
-            std::memcpy(&raw, cur + x + c, sizeof raw);
-            std::memcpy(&r, ramp + x + c, sizeof r);
-            const F v = __builtin_convertvector(raw, F) - (row_bg + gx * r);
-            std::memcpy(out + x + c, &v, sizeof v);
-            bmax = bmax < v ? v : bmax;
+        V bimax = imax;
+        if (write_out) {
+            for (int c = 0; c < L; c += 8) {
+                R raw;
+                F r;
+                std::memcpy(&raw, cur + x + c, sizeof raw);
+                std::memcpy(&r, ramp + x + c, sizeof r);
+                const F v = __builtin_convertvector(raw, F) - (row_bg + gx * r);
+                std::memcpy(out + x + c, &v, sizeof v);
+                bmax = bmax < v ? v : bmax;
+            }
+        } else {
+            ALIGND_LOAD(v, cur + x);
+            bimax = bimax < v ? v : bimax;
         }
         bool flagged = false;
         if (reject) {
@@ -329,13 +338,22 @@ template <class T>
             std::memcpy(word, &flag, sizeof word);
             flagged = (word[0] | word[1] | word[2] | word[3]) != 0;
         }
-        if (flagged)
+        if (flagged) {
             blocks[count++] = x;
-        else
+        } else {
             fmax = bmax;
+            imax = bimax;
+            seen = true;
+        }
     }
     float row_max = kLow;
     for (int i = 0; i < 8; ++i) row_max = std::max(row_max, fmax[i]);
+    if (!write_out && seen) {
+        // gx = 0: out = float(v) - row_bg is monotone in v, so the largest v gives the maximum.
+        T top_v = 0;
+        for (int i = 0; i < L; ++i) top_v = std::max(top_v, static_cast<T>(imax[i]));
+        row_max = std::max(row_max, static_cast<float>(top_v) - row_bg);
+    }
     bool tail = false;
     float tail_max = kLow;
     for (int t = x; t < n; ++t) {
@@ -412,7 +430,7 @@ template <class T>
 template <class T>
 struct IntKernels {
     float (*pass)(const T*, const T*, const T*, int, bool, T, T, int, T*, int*, int*, float, float,
-                  const float*, float*, unsigned, long*);
+                  const float*, bool, float*, unsigned, long*);
     void (*materialize)(const T*, int, float, float, const float*, float*);
     void (*moments)(const T*, int, float, float, const float*, const float*, const float*, const Patch*,
                     const Patch*, int, float*);
@@ -424,9 +442,10 @@ struct IntKernels {
     template <class T>                                                                                       \
     attr float pass_##suffix(const T* up, const T* cur, const T* down, int n, bool reject, T kr, T bmax,     \
                              int shift, T* mid, int* blocks, int* count, float row_bg, float gx,             \
-                             const float* ramp, float* out, unsigned sat_from, long* saturated) {            \
+                             const float* ramp, bool write_out, float* out, unsigned sat_from,               \
+                             long* saturated) {                                                              \
         return pass_body<T>(up, cur, down, n, reject, kr, bmax, shift, mid, blocks, count, row_bg, gx, ramp, \
-                            out, sat_from, saturated);                                                       \
+                            write_out, out, sat_from, saturated);                                            \
     }                                                                                                        \
     template <class T>                                                                                       \
     attr void materialize_##suffix(const T* p, int w, float row_bg, float gx, const float* ramp,             \
@@ -1074,9 +1093,12 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
             const bool row_contrast = shift >= 0 && b_top <= kMax;
             const T bmax = static_cast<T>(std::max(0.0, row_contrast ? b_top : 0.0));
             int blocks = 0;
+            // With no gradient the kernel only needs the row's largest raw value for its maximum; the row
+            // itself is then computed where it is used (flagged blocks here, rows with beam below).
+            const bool write_out = gx != 0;
             float row_max = K.pass(up, cur, down, n, reject_int, kr_int, bmax, row_contrast ? shift : -1,
-                                   mid.data(), int_blocks.data(), &blocks, row_bg, gx, ramp.data(), out,
-                                   sat_from, check_sat ? &saturated : nullptr);
+                                   mid.data(), int_blocks.data(), &blocks, row_bg, gx, ramp.data(), write_out,
+                                   out, sat_from, check_sat ? &saturated : nullptr);
             for (int i = 0; i < blocks; ++i) {
                 const int x0 = int_blocks[i], x1 = std::min(n, x0 + span), w = x1 - x0;
                 for (int c = 0; c < w + 2; ++c) {
@@ -1086,6 +1108,8 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
                     ld[c] = static_cast<float>(down[xx]);
                 }
                 column_median(lu, lc, ld, w + 2, lmid);
+                if (!write_out)
+                    for (int x = x0; x < x1; ++x) out[x] = lc[x - x0 + 1] - (row_bg + gx * ramp[x]);
                 // The float bound in 8-lane blocks, then the exact test on its candidates; both
                 // index the block from x0 (ramp and out shifted alike, patches shifted back).
                 const int sub = subtract_and_flag(lc, lmid, ramp.data() + x0, w, row_bg, gx, kr, contrast,
@@ -1095,7 +1119,9 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
                                              check_sat ? &saturated : nullptr, &patches, x0);
                 for (int x = x0; x < x1; ++x) row_max = std::max(row_max, out[x]);
             }
-            finish_row(y, row_max, out);
+            patch_begin[static_cast<std::size_t>(y) + 1] = static_cast<int>(patches.size());
+            const bool beam_row = threshold_known && row_max > threshold;
+            finish_row(y, row_max, write_out || !beam_row ? out : work_row(y, 0, n));
         }
         patch_begin[static_cast<std::size_t>(m)] = static_cast<int>(patches.size());
     };

@@ -297,55 +297,83 @@ template <class T>
     bool seen = false;  // an unflagged block went into imax
     int count = 0;
     x = 0;
-    for (; x + L <= n; x += L) {
-        F bmax = fmax;
-        V bimax = imax;
-        if (write_out) {
-            for (int c = 0; c < L; c += 8) {
-                R raw;
-                F r;
-                std::memcpy(&raw, cur + x + c, sizeof raw);
-                std::memcpy(&r, ramp + x + c, sizeof r);
-                const F v = __builtin_convertvector(raw, F) - (row_bg + gx * r);
-                std::memcpy(out + x + c, &v, sizeof v);
-                bmax = bmax < v ? v : bmax;
-            }
+    using M = decltype(V{} > V{});
+    const M none{};
+    // One block at xb: its out values and maxima (float b##j, integer bi##j), and its candidate
+    // lanes f##j (none when not rejecting).
+#define ALIGND_BLOCK(j, xb)                                                                 \
+    F b##j = fmax;                                                                          \
+    V bi##j = zero;                                                                         \
+    M f##j = none;                                                                          \
+    if (write_out) {                                                                        \
+        for (int c = 0; c < L; c += 8) {                                                    \
+            R raw;                                                                          \
+            F r;                                                                            \
+            std::memcpy(&raw, cur + (xb) + c, sizeof raw);                                  \
+            std::memcpy(&r, ramp + (xb) + c, sizeof r);                                     \
+            const F val = __builtin_convertvector(raw, F) - (row_bg + gx * r);              \
+            std::memcpy(out + (xb) + c, &val, sizeof val);                                  \
+            b##j = b##j < val ? val : b##j;                                                 \
+        }                                                                                   \
+    }                                                                                       \
+    {                                                                                       \
+        ALIGND_LOAD(v, cur + (xb));                                                         \
+        bi##j = v;                                                                          \
+        if (reject) {                                                                       \
+            ALIGND_LOAD(m0, mid + (xb));                                                    \
+            ALIGND_LOAD(m1, mid + (xb) + 1);                                                \
+            ALIGND_LOAD(m2, mid + (xb) + 2);                                                \
+            const V lo01 = m0 < m1 ? m0 : m1, hi01 = m0 < m1 ? m1 : m0;                     \
+            const V lo = lo01 < m2 ? lo01 : m2, hi = hi01 < m2 ? m2 : hi01;                 \
+            V th = k, td = k;                                                               \
+            if (contrast) {                                                                 \
+                const V level = lo > B ? lo - B : zero;                                     \
+                const V lh = level >> sh, ld = level >> (sh + 1);                           \
+                const V lh1 = lh > one ? lh - one : zero, ld1 = ld > one ? ld - one : zero; \
+                th = lh1 > k ? lh1 : k;                                                     \
+                td = ld1 > k ? ld1 : k;                                                     \
+            }                                                                               \
+            const V lk = lo + th, vk = v + td;                                              \
+            const V lks = lk < lo ? top : lk, vks = vk < v ? top : vk;                      \
+            f##j = (v > lks) | (hi > vks);                                                  \
+        }                                                                                   \
+    }
+    auto any = [](const M& f) {
+        std::uint64_t word[4];
+        static_assert(sizeof f == sizeof word);
+        std::memcpy(word, &f, sizeof word);
+        return (word[0] | word[1] | word[2] | word[3]) != 0;
+    };
+    auto keep = [&](const F& b, const V& bi) {  // an unflagged block's maxima
+        fmax = fmax < b ? b : fmax;
+        imax = imax < bi ? bi : imax;
+        seen = true;
+    };
+    // Two blocks per test: candidates are rare, so the common case reduces one mask per 2 L pixels.
+    for (; x + 2 * L <= n; x += 2 * L) {
+        ALIGND_BLOCK(0, x)
+        ALIGND_BLOCK(1, x + L)
+        if (!any(f0 | f1)) {
+            keep(b0 < b1 ? b1 : b0, bi0 < bi1 ? bi1 : bi0);
         } else {
-            ALIGND_LOAD(v, cur + x);
-            bimax = bimax < v ? v : bimax;
-        }
-        bool flagged = false;
-        if (reject) {
-            ALIGND_LOAD(m0, mid + x);
-            ALIGND_LOAD(m1, mid + x + 1);
-            ALIGND_LOAD(m2, mid + x + 2);
-            ALIGND_LOAD(v, cur + x);
-            const V lo01 = m0 < m1 ? m0 : m1, hi01 = m0 < m1 ? m1 : m0;
-            const V lo = lo01 < m2 ? lo01 : m2, hi = hi01 < m2 ? m2 : hi01;
-            V th = k, td = k;
-            if (contrast) {
-                const V level = lo > B ? lo - B : zero;
-                const V lh = level >> sh, ld = level >> (sh + 1);
-                const V lh1 = lh > one ? lh - one : zero, ld1 = ld > one ? ld - one : zero;
-                th = lh1 > k ? lh1 : k;
-                td = ld1 > k ? ld1 : k;
-            }
-            const V lk = lo + th, vk = v + td;
-            const V lks = lk < lo ? top : lk, vks = vk < v ? top : vk;
-            const auto flag = (v > lks) | (hi > vks);
-            std::uint64_t word[4];
-            static_assert(sizeof flag == sizeof word);
-            std::memcpy(word, &flag, sizeof word);
-            flagged = (word[0] | word[1] | word[2] | word[3]) != 0;
-        }
-        if (flagged) {
-            blocks[count++] = x;
-        } else {
-            fmax = bmax;
-            imax = bimax;
-            seen = true;
+            if (any(f0))
+                blocks[count++] = x;
+            else
+                keep(b0, bi0);
+            if (any(f1))
+                blocks[count++] = x + L;
+            else
+                keep(b1, bi1);
         }
     }
+    for (; x + L <= n; x += L) {
+        ALIGND_BLOCK(0, x)
+        if (any(f0))
+            blocks[count++] = x;
+        else
+            keep(b0, bi0);
+    }
+#undef ALIGND_BLOCK
     float row_max = kLow;
     for (int i = 0; i < 8; ++i) row_max = std::max(row_max, fmax[i]);
     if (!write_out && seen) {

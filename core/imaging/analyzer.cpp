@@ -301,42 +301,52 @@ template <class T>
     const M none{};
     // One block at xb: its out values and maxima (float b##j, integer bi##j), and its candidate
     // lanes f##j (none when not rejecting).
-#define ALIGND_BLOCK(j, xb)                                                                 \
-    F b##j = fmax;                                                                          \
-    V bi##j = zero;                                                                         \
-    M f##j = none;                                                                          \
-    if (write_out) {                                                                        \
-        for (int c = 0; c < L; c += 8) {                                                    \
-            R raw;                                                                          \
-            F r;                                                                            \
-            std::memcpy(&raw, cur + (xb) + c, sizeof raw);                                  \
-            std::memcpy(&r, ramp + (xb) + c, sizeof r);                                     \
-            const F val = __builtin_convertvector(raw, F) - (row_bg + gx * r);              \
-            std::memcpy(out + (xb) + c, &val, sizeof val);                                  \
-            b##j = b##j < val ? val : b##j;                                                 \
-        }                                                                                   \
-    }                                                                                       \
-    {                                                                                       \
-        ALIGND_LOAD(v, cur + (xb));                                                         \
-        bi##j = v;                                                                          \
-        if (reject) {                                                                       \
-            ALIGND_LOAD(m0, mid + (xb));                                                    \
-            ALIGND_LOAD(m1, mid + (xb) + 1);                                                \
-            ALIGND_LOAD(m2, mid + (xb) + 2);                                                \
-            const V lo01 = m0 < m1 ? m0 : m1, hi01 = m0 < m1 ? m1 : m0;                     \
-            const V lo = lo01 < m2 ? lo01 : m2, hi = hi01 < m2 ? m2 : hi01;                 \
-            V th = k, td = k;                                                               \
-            if (contrast) {                                                                 \
-                const V level = lo > B ? lo - B : zero;                                     \
-                const V lh = level >> sh, ld = level >> (sh + 1);                           \
-                const V lh1 = lh > one ? lh - one : zero, ld1 = ld > one ? ld - one : zero; \
-                th = lh1 > k ? lh1 : k;                                                     \
-                td = ld1 > k ? ld1 : k;                                                     \
-            }                                                                               \
-            const V lk = lo + th, vk = v + td;                                              \
-            const V lks = lk < lo ? top : lk, vks = vk < v ? top : vk;                      \
-            f##j = (v > lks) | (hi > vks);                                                  \
-        }                                                                                   \
+#define ALIGND_BLOCK(j, xb)                                                    \
+    F b##j = fmax;                                                             \
+    V bi##j = zero;                                                            \
+    M f##j = none;                                                             \
+    if (write_out) {                                                           \
+        for (int c = 0; c < L; c += 8) {                                       \
+            R raw;                                                             \
+            F r;                                                               \
+            std::memcpy(&raw, cur + (xb) + c, sizeof raw);                     \
+            std::memcpy(&r, ramp + (xb) + c, sizeof r);                        \
+            const F val = __builtin_convertvector(raw, F) - (row_bg + gx * r); \
+            std::memcpy(out + (xb) + c, &val, sizeof val);                     \
+            b##j = b##j < val ? val : b##j;                                    \
+        }                                                                      \
+    }                                                                          \
+    {                                                                          \
+        ALIGND_LOAD(v, cur + (xb));                                            \
+        bi##j = v;                                                             \
+        if (reject) {                                                          \
+            ALIGND_LOAD(m0, mid + (xb));                                       \
+            ALIGND_LOAD(m1, mid + (xb) + 1);                                   \
+            ALIGND_LOAD(m2, mid + (xb) + 2);                                   \
+            const V lo01 = m0 < m1 ? m0 : m1, hi01 = m0 < m1 ? m1 : m0;        \
+            const V lo = lo01 < m2 ? lo01 : m2, hi = hi01 < m2 ? m2 : hi01;    \
+            const V lk = lo + k, vk = v + k;                                   \
+            const V lks = lk < lo ? top : lk, vks = vk < v ? top : vk;         \
+            f##j = (v > lks) | (hi > vks);                                     \
+        }                                                                      \
+    }
+    // The contrast terms, only where the kr test flagged (their thresholds are >= k, so the refined
+    // lanes are a subset): the exact flags of the bound above, off the common path.
+#define ALIGND_REFINE(j, xb)                                                        \
+    {                                                                               \
+        ALIGND_LOAD(v, cur + (xb));                                                 \
+        ALIGND_LOAD(m0, mid + (xb));                                                \
+        ALIGND_LOAD(m1, mid + (xb) + 1);                                            \
+        ALIGND_LOAD(m2, mid + (xb) + 2);                                            \
+        const V lo01 = m0 < m1 ? m0 : m1, hi01 = m0 < m1 ? m1 : m0;                 \
+        const V lo = lo01 < m2 ? lo01 : m2, hi = hi01 < m2 ? m2 : hi01;             \
+        const V level = lo > B ? lo - B : zero;                                     \
+        const V lh = level >> sh, ld = level >> (sh + 1);                           \
+        const V lh1 = lh > one ? lh - one : zero, ld1 = ld > one ? ld - one : zero; \
+        const V th = lh1 > k ? lh1 : k, td = ld1 > k ? ld1 : k;                     \
+        const V lk = lo + th, vk = v + td;                                          \
+        const V lks = lk < lo ? top : lk, vks = vk < v ? top : vk;                  \
+        f##j = (v > lks) | (hi > vks);                                              \
     }
     auto any = [](const M& f) {
         std::uint64_t word[4];
@@ -353,6 +363,10 @@ template <class T>
     for (; x + 2 * L <= n; x += 2 * L) {
         ALIGND_BLOCK(0, x)
         ALIGND_BLOCK(1, x + L)
+        if (contrast && any(f0 | f1)) {
+            ALIGND_REFINE(0, x)
+            ALIGND_REFINE(1, x + L)
+        }
         if (!any(f0 | f1)) {
             keep(b0 < b1 ? b1 : b0, bi0 < bi1 ? bi1 : bi0);
         } else {
@@ -368,12 +382,14 @@ template <class T>
     }
     for (; x + L <= n; x += L) {
         ALIGND_BLOCK(0, x)
+        if (contrast && any(f0)) ALIGND_REFINE(0, x)
         if (any(f0))
             blocks[count++] = x;
         else
             keep(b0, bi0);
     }
 #undef ALIGND_BLOCK
+#undef ALIGND_REFINE
     float row_max = kLow;
     for (int i = 0; i < 8; ++i) row_max = std::max(row_max, fmax[i]);
     if (!write_out && seen) {

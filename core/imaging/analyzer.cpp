@@ -1145,11 +1145,20 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
                                    out, sat_from, check_sat ? &saturated : nullptr);
             for (int i = 0; i < blocks; ++i) {
                 const int x0 = int_blocks[i], x1 = std::min(n, x0 + span), w = x1 - x0;
-                for (int c = 0; c < w + 2; ++c) {
-                    const int xx = std::clamp(x0 - 1 + c, 0, n - 1);
-                    lu[c] = static_cast<float>(up[xx]);
-                    lc[c] = static_cast<float>(cur[xx]);
-                    ld[c] = static_cast<float>(down[xx]);
+                if (x0 >= 1 && x1 + 1 <= n && w == span) {
+                    // Interior block: a fixed-length conversion the compiler vectorizes.
+                    for (int c = 0; c < span + 2; ++c) {
+                        lu[c] = static_cast<float>(up[x0 - 1 + c]);
+                        lc[c] = static_cast<float>(cur[x0 - 1 + c]);
+                        ld[c] = static_cast<float>(down[x0 - 1 + c]);
+                    }
+                } else {
+                    for (int c = 0; c < w + 2; ++c) {
+                        const int xx = std::clamp(x0 - 1 + c, 0, n - 1);
+                        lu[c] = static_cast<float>(up[xx]);
+                        lc[c] = static_cast<float>(cur[xx]);
+                        ld[c] = static_cast<float>(down[xx]);
+                    }
                 }
                 column_median(lu, lc, ld, w + 2, lmid);
                 if (!write_out)

@@ -446,14 +446,19 @@ template <class T>
     typedef T R __attribute__((vector_size(8 * sizeof(T))));
     F a0 = {}, a1 = {}, a2 = {};
     while (patch < patch_end && patch->x < x0) ++patch;
-    for (int b = 0; b < blocks; ++b) {
+    // ramp (integers) and xs (half-integers, |x| < 2^22) step by exactly 8 per block, and xs2 is
+    // xs * xs in float: all three are recomputed in registers instead of loaded (the same values).
+    (void)xs2;
+    F r = {}, X = {};
+    if (blocks > 0) {
+        std::memcpy(&r, ramp, sizeof r);
+        std::memcpy(&X, xs, sizeof X);
+    }
+    for (int b = 0; b < blocks; ++b, r += 8.0f, X += 8.0f) {
         const int i = 8 * b;
         R raw;
-        F r, X, X2;
         std::memcpy(&raw, p + i, sizeof raw);
-        std::memcpy(&r, ramp + i, sizeof r);
-        std::memcpy(&X, xs + i, sizeof X);
-        std::memcpy(&X2, xs2 + i, sizeof X2);
+        const F X2 = X * X;
         F v = __builtin_convertvector(raw, F) - (row_bg + gx * r);
         if (__builtin_expect(patch < patch_end && patch->x < x0 + i + 8, 0)) {
             // Rare: through memory, so that v stays in a register on the common path.
@@ -882,8 +887,25 @@ double Analyzer::Impl::outside_pedestal(const Rect& win, double noise) {
     samples.clear();
     samples.reserve(std::min<std::size_t>(static_cast<std::size_t>(n) * m, 4 * 65536));
     for (int y = step / 2; y < m; y += step) {
-        const float* row = work_row(y, 0, n);
         const bool in_rows = y >= win.y0 && y < win.y1;
+        if (lazy) {
+            // Only the sampled pixels, by work_row's expression (a patch where there is one).
+            const float row_bg = static_cast<float>(plane.at(0, y));
+            const float gx = static_cast<float>(plane.gx);
+            const Patch* pb = patches.data() + patch_begin[y];
+            const Patch* pe = patches.data() + patch_begin[y + 1];
+            for (int x = step / 2; x < n; x += step) {
+                if (in_rows && x >= win.x0 && x < win.x1) continue;
+                float v = frame->type == PixelType::u16 ? static_cast<float>(raw_row<std::uint16_t>(y)[x])
+                                                        : static_cast<float>(raw_row<std::uint8_t>(y)[x]);
+                v = v - (row_bg + gx * ramp[x]);
+                for (const Patch* q = pb; q < pe; ++q)
+                    if (q->x == x) v = q->value;
+                samples.push_back(v);
+            }
+            continue;
+        }
+        const float* row = work_row(y, 0, n);
         for (int x = step / 2; x < n; x += step) {
             if (in_rows && x >= win.x0 && x < win.x1) continue;
             samples.push_back(row[x]);

@@ -51,6 +51,30 @@ int scan(const float* row, int x, int n, float threshold, bool above) {
     return x;
 }
 
+// The largest value of row[x0, x1) (finite values: the same value as std::max_element), four
+// lanes at a time: the scalar loop's one max per pixel was a dependency chain.
+float run_max(const float* row, int x0, int x1) {
+    typedef float F __attribute__((vector_size(16)));
+    float best = row[x0];
+    int x = x0;
+    if (x1 - x0 >= 8) {
+        F a, b;
+        std::memcpy(&a, row + x, sizeof a);
+        std::memcpy(&b, row + x + 4, sizeof b);
+        for (x += 8; x + 8 <= x1; x += 8) {
+            F c, d;
+            std::memcpy(&c, row + x, sizeof c);
+            std::memcpy(&d, row + x + 4, sizeof d);
+            a = a < c ? c : a;
+            b = b < d ? d : b;
+        }
+        a = a < b ? b : a;
+        for (int k = 0; k < 4; ++k) best = std::max(best, a[k]);
+    }
+    for (; x < x1; ++x) best = std::max(best, row[x]);
+    return best;
+}
+
 }  // namespace
 
 void SpotFinder::add_row(int y, const float* row, int n, float threshold) {
@@ -80,7 +104,7 @@ void SpotFinder::add_row(int y, const float* row, int n, float threshold) {
               rs.s0,
               x0 * rs.s0 + rs.s1,
               x0 * x0 * rs.s0 + 2 * x0 * rs.s1 + rs.s2,
-              *std::max_element(row + x, row + x1)};
+              run_max(row, x, x1)};
         r.parent = static_cast<int>(runs_.size());
         runs_.push_back(r);
         x = x1;

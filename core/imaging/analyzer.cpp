@@ -14,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
@@ -168,13 +169,22 @@ int subtract_and_flag(const float* cur, const float* mid, const float* ramp, int
     return count;
 }
 
+// A replaced pixel of the working frame (column, cleaned background-subtracted value).
+struct Patch {
+    int x;
+    float value;
+};
+
 // The exact test on the flagged pixels of the listed blocks: a pixel is replaced by its median when
 // |r| > kr and (r > c s, hot, or -r > c s / 2, dead), r = v - median9, s = |median9 - b|. A sampled
 // Gaussian of sigma >= 1.5 px never has a pixel 0.56 s above its neighbourhood median, nor one far
-// below it. Returns the replaced pixels; `sat` (may be null) loses the replaced ones.
+// below it. Returns the replaced pixels; `sat` (may be null) loses the replaced ones, and
+// `saturated` (may be null) counts one less for each replaced pixel at or above sat_level;
+// `patches` (may be null) receives every replacement, its column shifted by x_offset.
 int replace_outliers(const float* up, const float* cur, const float* down, const float* mid,
                      const int* blocks, int count, const float* ramp, int n, float row_bg, float gx, float kr,
-                     float contrast, float* out, std::uint8_t* sat) {
+                     float contrast, float* out, std::uint8_t* sat, float sat_level = 0,
+                     long* saturated = nullptr, std::vector<Patch>* patches = nullptr, int x_offset = 0) {
     const float half = 0.5f * contrast;
     int replaced = 0;
     for (int i = 0; i < count; ++i) {
@@ -193,6 +203,8 @@ int replace_outliers(const float* up, const float* cur, const float* down, const
                 out[x] = med - b;
                 ++replaced;
                 if (sat) sat[x] = 0;
+                if (saturated && v >= sat_level) --*saturated;
+                if (patches) patches->push_back(Patch{x + x_offset, out[x]});
             }
         }
     }
@@ -204,6 +216,306 @@ int count_set(const std::uint8_t* __restrict flags, int n) {
     for (int x = 0; x < n; ++x) count += flags[x];
     return count;
 }
+
+// The integer pass over one row of a uint8/uint16 mono frame without a dark frame (values exact in
+// float), in one kernel: the candidate pre-filter, the background-subtracted row, its maximum and
+// the saturation count.
+//
+// Pre-filter: both outlier tests of candidate_margin need up = v - lo > kr (hot) or
+// down = hi - v > kr (dead), lo and hi the smallest and largest of the three column medians; for
+// integers up > kr iff up > floor(kr). So a block of pixels none of which passes this integer test
+// holds no candidate, and the float bound and the exact test run only in the blocks it lists (a
+// superset: the replaced set is the same). Min/max networks on 32 bytes of lanes (16 uint16 or 32
+// uint8) per operation, med3 = max(min(a, b), min(max(a, b), c)); up > k iff v > lo + k and
+// down > k iff hi > v + k, the sums saturating at max(T) (where they saturate, up or down cannot
+// exceed k). The contrast terms bound too, when shift >= 0: with b <= B on the row (B an integer)
+// and 2^-shift <= c, c (lo - b) >= 2^-shift (lo - B), so a hot pixel has up > ((lo - B) >> shift) - 1
+// and a dead one down > ((lo - B) >> (shift + 1)) - 1 (floors; the - 1 covers the float rounding
+// of c (lo - b), well under a count). This keeps a bright beam's photon noise (above kr, far below
+// the contrast) out of the flagged blocks. `mid` receives the integer column medians (mid[X] of
+// column X - 1, edges replicated), `blocks` the first pixel of every flagged block of 32 / sizeof(T)
+// pixels.
+//
+// The row: out = float(v) - (b_row + gx x), the float path's expression. The returned maximum is
+// over the unflagged blocks only (-inf if none): the caller adds the flagged blocks' maxima after
+// their replacements. Saturation: v >= level in float iff v >= sat_from for integers (sat_from >
+// max(T) when none can be).
+template <class T>
+struct Lanes {
+    typedef T type __attribute__((vector_size(32)));
+    static constexpr int count = 32 / sizeof(T);
+};
+
+template <class T>
+[[gnu::always_inline]] inline float pass_body(const T* __restrict up, const T* __restrict cur,
+                                              const T* __restrict down, int n, bool reject, T kr, T bmax,
+                                              int shift, T* __restrict mid, int* blocks, int* block_count,
+                                              float row_bg, float gx, const float* __restrict ramp,
+                                              bool write_out, float* __restrict out, unsigned sat_from,
+                                              long* saturated) {
+    using V = typename Lanes<T>::type;
+    constexpr int L = Lanes<T>::count;
+    typedef float F __attribute__((vector_size(32)));
+    typedef T R __attribute__((vector_size(8 * sizeof(T))));
+    // Loads by memcpy into locals: no function returns a 32-byte vector (that would change the
+    // ABI of the portable build).
+#define ALIGND_LOAD(var, ptr) \
+    V var;                    \
+    std::memcpy(&var, ptr, sizeof var)
+    constexpr float kLow = -std::numeric_limits<float>::infinity();
+    int x = 0;
+    if (reject) {
+        for (; x + L <= n; x += L) {
+            ALIGND_LOAD(a, up + x);
+            ALIGND_LOAD(b, cur + x);
+            ALIGND_LOAD(c, down + x);
+            const V l = a < b ? a : b, h = a < b ? b : a;
+            const V hc = h < c ? h : c;
+            const V m = l < hc ? hc : l;
+            std::memcpy(mid + 1 + x, &m, sizeof m);
+        }
+        for (; x < n; ++x) {
+            const T a = up[x], b = cur[x], c = down[x];
+            mid[1 + x] = std::max(std::min(a, b), std::min(std::max(a, b), c));
+        }
+        mid[0] = mid[1];
+        mid[n + 1] = mid[n];
+    }
+    V k, top, B, one, zero;
+    for (int i = 0; i < L; ++i) {
+        k[i] = kr;
+        top[i] = std::numeric_limits<T>::max();
+        B[i] = bmax;
+        one[i] = 1;
+        zero[i] = 0;
+    }
+    const bool contrast = shift >= 0;
+    const int sh = contrast ? shift : 0;
+    F fmax;
+    for (int i = 0; i < 8; ++i) fmax[i] = kLow;
+    V imax = zero;
+    bool seen = false;  // an unflagged block went into imax
+    int count = 0;
+    x = 0;
+    using M = decltype(V{} > V{});
+    const M none{};
+    // One block at xb: its out values and maxima (float b##j, integer bi##j), and its candidate
+    // lanes f##j (none when not rejecting).
+#define ALIGND_BLOCK(j, xb)                                                    \
+    F b##j = fmax;                                                             \
+    V bi##j = zero;                                                            \
+    M f##j = none;                                                             \
+    if (write_out) {                                                           \
+        for (int c = 0; c < L; c += 8) {                                       \
+            R raw;                                                             \
+            F r;                                                               \
+            std::memcpy(&raw, cur + (xb) + c, sizeof raw);                     \
+            std::memcpy(&r, ramp + (xb) + c, sizeof r);                        \
+            const F val = __builtin_convertvector(raw, F) - (row_bg + gx * r); \
+            std::memcpy(out + (xb) + c, &val, sizeof val);                     \
+            b##j = b##j < val ? val : b##j;                                    \
+        }                                                                      \
+    }                                                                          \
+    {                                                                          \
+        ALIGND_LOAD(v, cur + (xb));                                            \
+        bi##j = v;                                                             \
+        if (reject) {                                                          \
+            ALIGND_LOAD(m0, mid + (xb));                                       \
+            ALIGND_LOAD(m1, mid + (xb) + 1);                                   \
+            ALIGND_LOAD(m2, mid + (xb) + 2);                                   \
+            const V lo01 = m0 < m1 ? m0 : m1, hi01 = m0 < m1 ? m1 : m0;        \
+            const V lo = lo01 < m2 ? lo01 : m2, hi = hi01 < m2 ? m2 : hi01;    \
+            const V lk = lo + k, vk = v + k;                                   \
+            const V lks = lk < lo ? top : lk, vks = vk < v ? top : vk;         \
+            f##j = (v > lks) | (hi > vks);                                     \
+        }                                                                      \
+    }
+    // The contrast terms, only where the kr test flagged (their thresholds are >= k, so the refined
+    // lanes are a subset): the exact flags of the bound above, off the common path.
+#define ALIGND_REFINE(j, xb)                                                        \
+    {                                                                               \
+        ALIGND_LOAD(v, cur + (xb));                                                 \
+        ALIGND_LOAD(m0, mid + (xb));                                                \
+        ALIGND_LOAD(m1, mid + (xb) + 1);                                            \
+        ALIGND_LOAD(m2, mid + (xb) + 2);                                            \
+        const V lo01 = m0 < m1 ? m0 : m1, hi01 = m0 < m1 ? m1 : m0;                 \
+        const V lo = lo01 < m2 ? lo01 : m2, hi = hi01 < m2 ? m2 : hi01;             \
+        const V level = lo > B ? lo - B : zero;                                     \
+        const V lh = level >> sh, ld = level >> (sh + 1);                           \
+        const V lh1 = lh > one ? lh - one : zero, ld1 = ld > one ? ld - one : zero; \
+        const V th = lh1 > k ? lh1 : k, td = ld1 > k ? ld1 : k;                     \
+        const V lk = lo + th, vk = v + td;                                          \
+        const V lks = lk < lo ? top : lk, vks = vk < v ? top : vk;                  \
+        f##j = (v > lks) | (hi > vks);                                              \
+    }
+    auto any = [](const M& f) {
+        std::uint64_t word[4];
+        static_assert(sizeof f == sizeof word);
+        std::memcpy(word, &f, sizeof word);
+        return (word[0] | word[1] | word[2] | word[3]) != 0;
+    };
+    auto keep = [&](const F& b, const V& bi) {  // an unflagged block's maxima
+        fmax = fmax < b ? b : fmax;
+        imax = imax < bi ? bi : imax;
+        seen = true;
+    };
+    // Two blocks per test: candidates are rare, so the common case reduces one mask per 2 L pixels.
+    for (; x + 2 * L <= n; x += 2 * L) {
+        ALIGND_BLOCK(0, x)
+        ALIGND_BLOCK(1, x + L)
+        if (contrast && any(f0 | f1)) {
+            ALIGND_REFINE(0, x)
+            ALIGND_REFINE(1, x + L)
+        }
+        if (!any(f0 | f1)) {
+            keep(b0 < b1 ? b1 : b0, bi0 < bi1 ? bi1 : bi0);
+        } else {
+            if (any(f0))
+                blocks[count++] = x;
+            else
+                keep(b0, bi0);
+            if (any(f1))
+                blocks[count++] = x + L;
+            else
+                keep(b1, bi1);
+        }
+    }
+    for (; x + L <= n; x += L) {
+        ALIGND_BLOCK(0, x)
+        if (contrast && any(f0)) ALIGND_REFINE(0, x)
+        if (any(f0))
+            blocks[count++] = x;
+        else
+            keep(b0, bi0);
+    }
+#undef ALIGND_BLOCK
+#undef ALIGND_REFINE
+    float row_max = kLow;
+    for (int i = 0; i < 8; ++i) row_max = std::max(row_max, fmax[i]);
+    if (!write_out && seen) {
+        // gx = 0: out = float(v) - row_bg is monotone in v, so the largest v gives the maximum.
+        T top_v = 0;
+        for (int i = 0; i < L; ++i) top_v = std::max(top_v, static_cast<T>(imax[i]));
+        row_max = std::max(row_max, static_cast<float>(top_v) - row_bg);
+    }
+    bool tail = false;
+    float tail_max = kLow;
+    for (int t = x; t < n; ++t) {
+        out[t] = static_cast<float>(cur[t]) - (row_bg + gx * ramp[t]);
+        tail_max = std::max(tail_max, out[t]);
+        if (reject) {
+            const T lo = std::min(mid[t], std::min(mid[t + 1], mid[t + 2]));
+            const T hi = std::max(mid[t], std::max(mid[t + 1], mid[t + 2]));
+            const T v = cur[t];
+            tail = tail || (v > lo && static_cast<T>(v - lo) > kr) || (hi > v && static_cast<T>(hi - v) > kr);
+        }
+    }
+    if (tail)
+        blocks[count++] = x;
+    else
+        row_max = std::max(row_max, tail_max);
+    *block_count = count;
+    if (saturated && sat_from <= std::numeric_limits<T>::max()) {
+        const T from = static_cast<T>(sat_from);
+        int sat = 0;
+        for (int i = 0; i < n; ++i) sat += cur[i] >= from;
+        *saturated += sat;
+    }
+    return row_max;
+#undef ALIGND_LOAD
+}
+
+// A row of the working frame recomputed from the raw row: the same float expression as the pass
+// (float(v) is exact), so a recomputed row equals the one the pass produced, before replacements.
+template <class T>
+[[gnu::always_inline]] inline void materialize_body(const T* __restrict p, int w, float row_bg, float gx,
+                                                    const float* __restrict ramp, float* __restrict out) {
+    for (int x = 0; x < w; ++x) out[x] = static_cast<float>(p[x]) - (row_bg + gx * ramp[x]);
+}
+
+// The window moments' row sums (row_sums.h) fused with materialize: the 8-block part of a row
+// segment, values computed in registers exactly as materialize writes them (patches applied),
+// accumulated per lane exactly as row_moments does; the caller reduces the lanes and the tail as
+// row_moments does, so the sums are bit-identical without the row ever being stored.
+template <class T>
+[[gnu::always_inline]] inline void moments_body(const T* __restrict p, int blocks, float row_bg, float gx,
+                                                const float* __restrict ramp, const float* __restrict xs,
+                                                const float* __restrict xs2, const Patch* patch,
+                                                const Patch* patch_end, int x0, float* __restrict lanes) {
+    typedef float F __attribute__((vector_size(32)));
+    typedef T R __attribute__((vector_size(8 * sizeof(T))));
+    F a0 = {}, a1 = {}, a2 = {};
+    while (patch < patch_end && patch->x < x0) ++patch;
+    // ramp (integers) and xs (half-integers, |x| < 2^22) step by exactly 8 per block, and xs2 is
+    // xs * xs in float: all three are recomputed in registers instead of loaded (the same values).
+    (void)xs2;
+    F r = {}, X = {};
+    if (blocks > 0) {
+        std::memcpy(&r, ramp, sizeof r);
+        std::memcpy(&X, xs, sizeof X);
+    }
+    for (int b = 0; b < blocks; ++b, r += 8.0f, X += 8.0f) {
+        const int i = 8 * b;
+        R raw;
+        std::memcpy(&raw, p + i, sizeof raw);
+        const F X2 = X * X;
+        F v = __builtin_convertvector(raw, F) - (row_bg + gx * r);
+        if (__builtin_expect(patch < patch_end && patch->x < x0 + i + 8, 0)) {
+            // Rare: through memory, so that v stays in a register on the common path.
+            float t[8];
+            std::memcpy(t, &v, sizeof t);
+            for (; patch < patch_end && patch->x < x0 + i + 8; ++patch) t[patch->x - x0 - i] = patch->value;
+            std::memcpy(&v, t, sizeof t);
+        }
+        a0 += v;
+        a1 += v * X;
+        a2 += v * X2;
+    }
+    std::memcpy(lanes, &a0, sizeof a0);
+    std::memcpy(lanes + 8, &a1, sizeof a1);
+    std::memcpy(lanes + 16, &a2, sizeof a2);
+}
+
+template <class T>
+struct IntKernels {
+    float (*pass)(const T*, const T*, const T*, int, bool, T, T, int, T*, int*, int*, float, float,
+                  const float*, bool, float*, unsigned, long*);
+    void (*materialize)(const T*, int, float, float, const float*, float*);
+    void (*moments)(const T*, int, float, float, const float*, const float*, const float*, const Patch*,
+                    const Patch*, int, float*);
+};
+
+// Each kernel's body compiled for the build's baseline and (x86) for AVX2: GCC vectorizes the
+// vector-extension code for the function's own target; no FMA, so float results are identical.
+#define ALIGND_KERNELS(suffix, attr)                                                                         \
+    template <class T>                                                                                       \
+    attr float pass_##suffix(const T* up, const T* cur, const T* down, int n, bool reject, T kr, T bmax,     \
+                             int shift, T* mid, int* blocks, int* count, float row_bg, float gx,             \
+                             const float* ramp, bool write_out, float* out, unsigned sat_from,               \
+                             long* saturated) {                                                              \
+        return pass_body<T>(up, cur, down, n, reject, kr, bmax, shift, mid, blocks, count, row_bg, gx, ramp, \
+                            write_out, out, sat_from, saturated);                                            \
+    }                                                                                                        \
+    template <class T>                                                                                       \
+    attr void materialize_##suffix(const T* p, int w, float row_bg, float gx, const float* ramp,             \
+                                   float* out) {                                                             \
+        materialize_body<T>(p, w, row_bg, gx, ramp, out);                                                    \
+    }                                                                                                        \
+    template <class T>                                                                                       \
+    attr void moments_##suffix(const T* p, int blocks, float row_bg, float gx, const float* ramp,            \
+                               const float* xs, const float* xs2, const Patch* patch,                        \
+                               const Patch* patch_end, int x0, float* lanes) {                               \
+        moments_body<T>(p, blocks, row_bg, gx, ramp, xs, xs2, patch, patch_end, x0, lanes);                  \
+    }                                                                                                        \
+    template <class T>                                                                                       \
+    constexpr IntKernels<T> k_##suffix{&pass_##suffix<T>, &materialize_##suffix<T>, &moments_##suffix<T>};
+
+ALIGND_KERNELS(portable, )
+#if defined(__x86_64__) || defined(__i386__)
+#define ALIGND_IMAGING_AVX2 1
+ALIGND_KERNELS(avx2, __attribute__((target("avx2"))))
+#endif
+#undef ALIGND_KERNELS
 
 // Background b(x, y) = level + gx (x - xc) + gy (y - yc) in ROI-local coordinates.
 struct Plane {
@@ -229,11 +541,104 @@ struct Analyzer::Impl {
     int dark_w = 0, dark_h = 0;
 
     // Working buffers, sized on the first frame of a given ROI and reused after.
-    std::vector<float> work;                  // ROI, background-subtracted, bad pixels replaced
-    std::vector<float> ring[3];               // raw - dark rows, padded by one pixel each side
-    std::vector<std::uint8_t> sat_ring[3];    // raw >= saturation level
-    std::vector<float> col_mid;               // column medians of the 3x3 neighbourhood
-    std::vector<int> flag_blocks;             // blocks of eight pixels of the row holding a candidate
+    std::vector<float> work;                // ROI, background-subtracted, bad pixels replaced
+    std::vector<float> ring[3];             // raw - dark rows, padded by one pixel each side
+    std::vector<std::uint8_t> sat_ring[3];  // raw >= saturation level
+    std::vector<float> col_mid;             // column medians of the 3x3 neighbourhood
+    std::vector<int> flag_blocks;           // blocks of eight pixels of the row holding a candidate
+    std::vector<int> int_blocks;            // blocks of the integer pre-filter holding a candidate
+    std::vector<std::uint16_t> mid16;       // integer column medians (uint16 frames)
+    std::vector<std::uint8_t> mid8;         // integer column medians (uint8 frames)
+    IntKernels<std::uint16_t> k16 = k_portable<std::uint16_t>;
+    IntKernels<std::uint8_t> k8 = k_portable<std::uint8_t>;
+
+    void select_kernels(Analyzer::Kernels k) {
+        k16 = k_portable<std::uint16_t>;
+        k8 = k_portable<std::uint8_t>;
+#ifdef ALIGND_IMAGING_AVX2
+        if (k == Analyzer::Kernels::best && __builtin_cpu_supports("avx2")) {
+            k16 = k_avx2<std::uint16_t>;
+            k8 = k_avx2<std::uint8_t>;
+        }
+#else
+        (void)k;
+#endif
+    }
+    // The integer pass keeps no working frame: a row is recomputed from the raw frame (half the
+    // bytes of a float frame, and 16 MB less written for 2048x2048) plus its patches.
+    bool lazy = false;
+    Plane plane;                   // the background of this frame
+    std::vector<float> line;       // the pass's current row
+    std::vector<float> row_buf;    // work_row's output
+    std::vector<Patch> patches;    // replaced pixels, by row
+    std::vector<int> patch_begin;  // row y's patches: [patch_begin[y], patch_begin[y + 1])
+
+    // Row y of the cleaned, background-subtracted ROI, columns [x0, x0 + w). Valid until the next call.
+    const float* work_row(int y, int x0, int w) {
+        if (!lazy) return work.data() + static_cast<std::size_t>(y) * n + x0;
+        const float row_bg = static_cast<float>(plane.at(0, y));
+        const float gx = static_cast<float>(plane.gx);
+        // The same offset modulo 8 floats as the row in a full working frame would have: Eigen's
+        // reductions peel to an aligned packet boundary, so the summation order, and with it the
+        // round-off, stays that of the working-frame build (both buffers come from operator new).
+        float* out = row_buf.data() + ((static_cast<std::size_t>(y) * n + static_cast<std::size_t>(x0)) & 7);
+        if (frame->type == PixelType::u16)
+            k16.materialize(raw_row<std::uint16_t>(y) + x0, w, row_bg, gx, ramp.data() + x0, out);
+        else
+            k8.materialize(raw_row<std::uint8_t>(y) + x0, w, row_bg, gx, ramp.data() + x0, out);
+        for (int i = patch_begin[y]; i < patch_begin[y + 1]; ++i) {
+            const Patch& p = patches[static_cast<std::size_t>(i)];
+            if (p.x >= x0 && p.x < x0 + w) out[p.x - x0] = p.value;
+        }
+        return out;
+    }
+
+    // row_moments(work_row(y, x0, w), xs, xs2, w), bit for bit, without storing the row.
+    RowSums lazy_row_moments(int y, int x0, int w) {
+        const float row_bg = static_cast<float>(plane.at(0, y));
+        const float gx = static_cast<float>(plane.gx);
+        const Patch* pb = patches.data() + patch_begin[y];
+        const Patch* pe = patches.data() + patch_begin[y + 1];
+        const int blocks = w / 8;
+        alignas(32) float lanes[24];
+        // The window's rows are 1-4 kB apart from one another in the frame: the hardware prefetcher
+        // restarts on each, so the next row's segment is requested while this one is summed.
+        if (y + 1 < m) {
+            const char* next =
+                static_cast<const char*>(frame->data) +
+                (static_cast<std::size_t>(ry + y + 1) * static_cast<std::size_t>(frame->width) +
+                 static_cast<std::size_t>(rx + x0)) *
+                    bytes_per_sample(frame->type);
+            const std::size_t bytes = static_cast<std::size_t>(w) * bytes_per_sample(frame->type);
+            for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(next + b);
+        }
+        if (frame->type == PixelType::u16)
+            k16.moments(raw_row<std::uint16_t>(y) + x0, blocks, row_bg, gx, ramp.data() + x0, xs.data(),
+                        xs2.data(), pb, pe, x0, lanes);
+        else
+            k8.moments(raw_row<std::uint8_t>(y) + x0, blocks, row_bg, gx, ramp.data() + x0, xs.data(),
+                       xs2.data(), pb, pe, x0, lanes);
+        using Lane = Eigen::Array<float, 8, 1>;
+        const Eigen::Map<const Lane> a0(lanes), a1(lanes + 8), a2(lanes + 16);
+        RowSums rs{a0.cast<double>().sum(), a1.cast<double>().sum(), a2.cast<double>().sum()};
+        const int tail = 8 * blocks;
+        if (tail < w) {
+            const float* v = work_row(y, x0 + tail, w - tail);
+            for (int i = tail; i < w; ++i) {
+                rs.s0 += v[i - tail];
+                rs.s1 += static_cast<double>(v[i - tail]) * xs[i];
+                rs.s2 += static_cast<double>(v[i - tail]) * xs2[i];
+            }
+        }
+        return rs;
+    }
+
+    template <class T>
+    const T* raw_row(int y) const {
+        return static_cast<const T*>(frame->data) +
+               static_cast<std::size_t>(ry + y) * static_cast<std::size_t>(frame->width) +
+               static_cast<std::size_t>(rx);
+    }
     std::vector<float> ramp;                  // x = 0..n-1
     std::vector<float> samples, tmp, bx, by;  // background and residual samples
     std::vector<float> xs, xs2;               // window column coordinates and their squares
@@ -269,7 +674,9 @@ struct Analyzer::Impl {
     Moments iterate_window(Rect& win, Moments mo, float threshold, int& iterations);
     double pedestal = 0;  // residual background found outside the window, subtracted by window_moments
     Rect window_around(const Moments& mo, double widths) const;
-    Rect window_around(const Moments& mo) const { return window_around(mo, opt.window_widths); }
+    Rect window_around(const Moments& mo) const {
+        return window_around(mo, opt.window_widths);
+    }
     BeamStats analyze(const ImageView& f);
 };
 
@@ -419,16 +826,21 @@ Moments Analyzer::Impl::window_moments(const Rect& r, float threshold) {
     Eigen::Map<const Eigen::ArrayXf> X(xs.data(), w), X2(xs2.data(), w);
     double S0 = 0, Sx = 0, Sxx = 0, Sy = 0, Syy = 0, Sxy = 0;
     for (int y = r.y0; y < r.y1; ++y) {
-        Eigen::Map<const Eigen::ArrayXf> row(work.data() + static_cast<std::size_t>(y) * n + r.x0, w);
         double s0, s1, s2;
-        if (opt.threshold_moments) {
+        if (lazy && !opt.threshold_moments) {
+            const RowSums rs = lazy_row_moments(y, r.x0, w);
+            s0 = rs.s0;
+            s1 = rs.s1;
+            s2 = rs.s2;
+        } else if (opt.threshold_moments) {
+            Eigen::Map<const Eigen::ArrayXf> row(work_row(y, r.x0, w), w);
             const Eigen::ArrayXf::ConstantReturnType zero = Eigen::ArrayXf::Zero(w);
             const auto kept = (row > threshold).select(row, zero);
             s0 = kept.sum();
             s1 = (kept * X).sum();
             s2 = (kept * X2).sum();
         } else {
-            const RowSums rs = row_moments(row.data(), xs.data(), xs2.data(), w);
+            const RowSums rs = row_moments(work_row(y, r.x0, w), xs.data(), xs2.data(), w);
             s0 = rs.s0;
             s1 = rs.s1;
             s2 = rs.s2;
@@ -475,8 +887,25 @@ double Analyzer::Impl::outside_pedestal(const Rect& win, double noise) {
     samples.clear();
     samples.reserve(std::min<std::size_t>(static_cast<std::size_t>(n) * m, 4 * 65536));
     for (int y = step / 2; y < m; y += step) {
-        const float* row = work.data() + static_cast<std::size_t>(y) * n;
         const bool in_rows = y >= win.y0 && y < win.y1;
+        if (lazy) {
+            // Only the sampled pixels, by work_row's expression (a patch where there is one).
+            const float row_bg = static_cast<float>(plane.at(0, y));
+            const float gx = static_cast<float>(plane.gx);
+            const Patch* pb = patches.data() + patch_begin[y];
+            const Patch* pe = patches.data() + patch_begin[y + 1];
+            for (int x = step / 2; x < n; x += step) {
+                if (in_rows && x >= win.x0 && x < win.x1) continue;
+                float v = frame->type == PixelType::u16 ? static_cast<float>(raw_row<std::uint16_t>(y)[x])
+                                                        : static_cast<float>(raw_row<std::uint8_t>(y)[x]);
+                v = v - (row_bg + gx * ramp[x]);
+                for (const Patch* q = pb; q < pe; ++q)
+                    if (q->x == x) v = q->value;
+                samples.push_back(v);
+            }
+            continue;
+        }
+        const float* row = work_row(y, 0, n);
         for (int x = step / 2; x < n; x += step) {
             if (in_rows && x >= win.x0 && x < win.x1) continue;
             samples.push_back(row[x]);
@@ -493,7 +922,7 @@ void Analyzer::Impl::project(const Rect& r, const Rect& band, float threshold) {
     col_buf.assign(static_cast<std::size_t>(w), 0.0f);
     Eigen::Map<Eigen::ArrayXf> col(col_buf.data(), w);
     for (int y = band.y0; y < band.y1; ++y) {
-        Eigen::Map<const Eigen::ArrayXf> row(work.data() + static_cast<std::size_t>(y) * n + r.x0, w);
+        Eigen::Map<const Eigen::ArrayXf> row(work_row(y, r.x0, w), w);
         if (cut)
             col += (row > threshold).select(row, Eigen::ArrayXf::Zero(w));
         else
@@ -504,7 +933,7 @@ void Analyzer::Impl::project(const Rect& r, const Rect& band, float threshold) {
     const int bw = band.width();
     proj_y.resize(static_cast<std::size_t>(r.height()));
     for (int y = r.y0; y < r.y1; ++y) {
-        Eigen::Map<const Eigen::ArrayXf> row(work.data() + static_cast<std::size_t>(y) * n + band.x0, bw);
+        Eigen::Map<const Eigen::ArrayXf> row(work_row(y, band.x0, bw), bw);
         proj_y[static_cast<std::size_t>(y - r.y0)] =
             cut ? (row > threshold).select(row, Eigen::ArrayXf::Zero(bw)).sum() : row.sum() - pedestal * bw;
     }
@@ -630,7 +1059,21 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
 
     // 3. The one full pass.
     const std::size_t npix = static_cast<std::size_t>(n) * static_cast<std::size_t>(m);
-    work.resize(npix);
+    plane = bg;
+    // Integer mono frames without a dark frame: the values are exact in float, so the pass runs on
+    // the raw rows (integer pre-filter, integer saturation test) and keeps only the replaced pixels.
+    lazy =
+        dark.empty() && f.color == ColorMode::mono && (f.type == PixelType::u16 || f.type == PixelType::u8);
+    if (lazy) {
+        line.resize(static_cast<std::size_t>(n));
+        row_buf.resize(static_cast<std::size_t>(n) + 8);
+        patch_begin.resize(static_cast<std::size_t>(m) + 1);
+        patches.clear();
+        // Room for 1.6 % replaced pixels (or 4096) up front: growth after warm-up would allocate.
+        patches.reserve(std::max<std::size_t>(4096, npix / 64));
+    } else {
+        work.resize(npix);
+    }
     for (int k = 0; k < 3; ++k) {
         ring[k].resize(static_cast<std::size_t>(n) + 2);
         sat_ring[k].resize(static_cast<std::size_t>(n));
@@ -662,36 +1105,132 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
     float peak = -std::numeric_limits<float>::infinity();
     int peak_row = 0;
     long rejected = 0, saturated = 0;
-    load_ring(0);
-    for (int y = 0; y < m; ++y) {
-        if (y + 1 < m) load_ring(y + 1);
-        const float* up = ring[(y > 0 ? y - 1 : 0) % 3].data();
-        const float* cur = ring[y % 3].data();
-        const float* down = ring[(y + 1 < m ? y + 1 : y) % 3].data();
-        std::uint8_t* sat = sat_ring[y % 3].data();
-        float* out = work.data() + static_cast<std::size_t>(y) * n;
-        const float row_bg = static_cast<float>(bg.at(0, y));
-        const float gx = static_cast<float>(bg.gx);
-        if (reject) {
-            column_median(up, cur, down, n + 2, col_mid.data());
-            const int blocks = subtract_and_flag(cur, col_mid.data(), ramp.data(), n, row_bg, gx, kr,
-                                                 contrast, out, flag_blocks.data());
-            rejected +=
-                replace_outliers(up, cur, down, col_mid.data(), flag_blocks.data(), blocks, ramp.data(), n,
-                                 row_bg, gx, kr, contrast, out, check_sat ? sat : nullptr);
-        } else {
-            for (int x = 0; x < n; ++x) out[x] = cur[x + 1] - (row_bg + gx * ramp[x]);
-        }
-        if (check_sat) saturated += count_set(sat, n);
-        const float row_max = Eigen::Map<const Eigen::ArrayXf>(out, n).maxCoeff();
+    auto finish_row = [&](int y, float row_max, const float* out) {
         if (row_max > peak) {
             peak = row_max;
             peak_row = y;
         }
         if (threshold_known && row_max > threshold) spot_finder.add_row(y, out, n, threshold);
+    };
+    // The integer pass (lazy: see work_row), with the same float results as the general one. A NaN
+    // kr flags nothing in the float bound, so rejection is then skipped here too.
+    auto integer_pass = [&]<class T>(const IntKernels<T>& K, std::vector<T>& mid) {
+        constexpr double kMax = std::numeric_limits<T>::max();
+        const bool reject_int = reject && kr >= 0;
+        const T kr_int = static_cast<T>(reject_int ? std::min(std::floor(static_cast<double>(kr)), kMax) : 0);
+        const double lv = std::ceil(static_cast<double>(level));
+        const unsigned sat_from = lv <= 0     ? 0u
+                                  : lv > kMax ? static_cast<unsigned>(kMax) + 1
+                                              : static_cast<unsigned>(lv);
+        if (reject_int) {
+            int_blocks.resize(static_cast<std::size_t>(n) / 8 + 1);
+            mid.resize(static_cast<std::size_t>(n) + 2);
+        }
+        constexpr int span = 32 / sizeof(T);
+        // 2^-shift <= contrast (the float the bound uses), shift + 1 below the lane width; -1: no
+        // contrast term (contrast 0 or tiny).
+        int shift = -1;
+        if (contrast > 0) {
+            shift = 0;
+            while (shift < 8 * static_cast<int>(sizeof(T)) - 2 && std::ldexp(1.0f, -shift) > contrast)
+                ++shift;
+            if (std::ldexp(1.0f, -shift) > contrast) shift = -1;
+        }
+        // Float copies of a flagged block's three rows, columns x0 - 1 .. x1 (edges replicated), in
+        // the ring layout the float bound and replace_outliers read (index i = column x0 - 1 + i).
+        float lu[span + 2], lc[span + 2], ld[span + 2], lmid[span + 2], lout[span];
+        for (int y = 0; y < m; ++y) {
+            const T* up = raw_row<T>(y > 0 ? y - 1 : 0);
+            const T* cur = raw_row<T>(y);
+            const T* down = raw_row<T>(y + 1 < m ? y + 1 : y);
+            // The row after next, requested now: the pass is bound by the frame's first read.
+            if (y + 2 < m) {
+                const char* ahead = reinterpret_cast<const char*>(raw_row<T>(y + 2));
+                for (std::size_t b = 0; b < static_cast<std::size_t>(n) * sizeof(T); b += 64)
+                    __builtin_prefetch(ahead + b);
+            }
+            float* out = line.data();
+            patch_begin[static_cast<std::size_t>(y)] = static_cast<int>(patches.size());
+            const float row_bg = static_cast<float>(bg.at(0, y));
+            const float gx = static_cast<float>(bg.gx);
+            // The largest background of the row, at one of its ends (rounding is monotone).
+            const double b_top = std::ceil(std::max(static_cast<double>(row_bg + gx * ramp[0]),
+                                                    static_cast<double>(row_bg + gx * ramp[n - 1])));
+            const bool row_contrast = shift >= 0 && b_top <= kMax;
+            const T bmax = static_cast<T>(std::max(0.0, row_contrast ? b_top : 0.0));
+            int blocks = 0;
+            // With no gradient the kernel only needs the row's largest raw value for its maximum; the row
+            // itself is then computed where it is used (flagged blocks here, rows with beam below).
+            const bool write_out = gx != 0;
+            float row_max = K.pass(up, cur, down, n, reject_int, kr_int, bmax, row_contrast ? shift : -1,
+                                   mid.data(), int_blocks.data(), &blocks, row_bg, gx, ramp.data(), write_out,
+                                   out, sat_from, check_sat ? &saturated : nullptr);
+            for (int i = 0; i < blocks; ++i) {
+                const int x0 = int_blocks[i], x1 = std::min(n, x0 + span), w = x1 - x0;
+                if (x0 >= 1 && x1 + 1 <= n && w == span) {
+                    // Interior block: a fixed-length conversion the compiler vectorizes.
+                    for (int c = 0; c < span + 2; ++c) {
+                        lu[c] = static_cast<float>(up[x0 - 1 + c]);
+                        lc[c] = static_cast<float>(cur[x0 - 1 + c]);
+                        ld[c] = static_cast<float>(down[x0 - 1 + c]);
+                    }
+                } else {
+                    for (int c = 0; c < w + 2; ++c) {
+                        const int xx = std::clamp(x0 - 1 + c, 0, n - 1);
+                        lu[c] = static_cast<float>(up[xx]);
+                        lc[c] = static_cast<float>(cur[xx]);
+                        ld[c] = static_cast<float>(down[xx]);
+                    }
+                }
+                column_median(lu, lc, ld, w + 2, lmid);
+                if (!write_out)
+                    for (int x = x0; x < x1; ++x) out[x] = lc[x - x0 + 1] - (row_bg + gx * ramp[x]);
+                // The float bound in 8-lane blocks, then the exact test on its candidates; both
+                // index the block from x0 (ramp and out shifted alike, patches shifted back).
+                const int sub = subtract_and_flag(lc, lmid, ramp.data() + x0, w, row_bg, gx, kr, contrast,
+                                                  lout, flag_blocks.data());
+                rejected += replace_outliers(lu, lc, ld, lmid, flag_blocks.data(), sub, ramp.data() + x0, w,
+                                             row_bg, gx, kr, contrast, out + x0, nullptr, level,
+                                             check_sat ? &saturated : nullptr, &patches, x0);
+                for (int x = x0; x < x1; ++x) row_max = std::max(row_max, out[x]);
+            }
+            patch_begin[static_cast<std::size_t>(y) + 1] = static_cast<int>(patches.size());
+            const bool beam_row = threshold_known && row_max > threshold;
+            finish_row(y, row_max, write_out || !beam_row ? out : work_row(y, 0, n));
+        }
+        patch_begin[static_cast<std::size_t>(m)] = static_cast<int>(patches.size());
+    };
+    if (lazy && f.type == PixelType::u16) {
+        integer_pass(k16, mid16);
+    } else if (lazy) {
+        integer_pass(k8, mid8);
+    } else {
+        load_ring(0);
+        for (int y = 0; y < m; ++y) {
+            if (y + 1 < m) load_ring(y + 1);
+            const float* up = ring[(y > 0 ? y - 1 : 0) % 3].data();
+            const float* cur = ring[y % 3].data();
+            const float* down = ring[(y + 1 < m ? y + 1 : y) % 3].data();
+            std::uint8_t* sat = sat_ring[y % 3].data();
+            float* out = work.data() + static_cast<std::size_t>(y) * n;
+            const float row_bg = static_cast<float>(bg.at(0, y));
+            const float gx = static_cast<float>(bg.gx);
+            if (reject) {
+                column_median(up, cur, down, n + 2, col_mid.data());
+                const int blocks = subtract_and_flag(cur, col_mid.data(), ramp.data(), n, row_bg, gx, kr,
+                                                     contrast, out, flag_blocks.data());
+                rejected +=
+                    replace_outliers(up, cur, down, col_mid.data(), flag_blocks.data(), blocks, ramp.data(),
+                                     n, row_bg, gx, kr, contrast, out, check_sat ? sat : nullptr);
+            } else {
+                for (int x = 0; x < n; ++x) out[x] = cur[x + 1] - (row_bg + gx * ramp[x]);
+            }
+            if (check_sat) saturated += count_set(sat, n);
+            finish_row(y, Eigen::Map<const Eigen::ArrayXf>(out, n).maxCoeff(), out);
+        }
     }
     {
-        const float* out = work.data() + static_cast<std::size_t>(peak_row) * n;
+        const float* out = work_row(peak_row, 0, n);
         st.peak_x = rx + static_cast<int>(std::max_element(out, out + n) - out);
         st.peak_y = ry + peak_row;
     }
@@ -701,8 +1240,7 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
     st.snr = noise > 0 ? peak / noise : (peak > 0 ? std::numeric_limits<double>::infinity() : 0.0);
     if (!threshold_known) {
         threshold = static_cast<float>(opt.threshold_fraction * peak);
-        for (int y = 0; y < m; ++y)
-            spot_finder.add_row(y, work.data() + static_cast<std::size_t>(y) * n, n, threshold);
+        for (int y = 0; y < m; ++y) spot_finder.add_row(y, work_row(y, 0, n), n, threshold);
     }
 
     // 4. Spots: the main one has the largest flux above threshold.
@@ -854,6 +1392,11 @@ std::string BeamStats::reasons() const {
 
 Analyzer::Analyzer(AnalysisOptions options) : impl_(std::make_unique<Impl>()) {
     set_options(options);
+    impl_->select_kernels(Kernels::best);
+}
+
+void Analyzer::set_kernels(Kernels kernels) {
+    impl_->select_kernels(kernels);
 }
 Analyzer::~Analyzer() = default;
 Analyzer::Analyzer(Analyzer&&) noexcept = default;

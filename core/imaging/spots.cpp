@@ -1,6 +1,8 @@
 #include "core/imaging/spots.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 
 #include "core/imaging/row_sums.h"
 
@@ -30,15 +32,47 @@ int SpotFinder::find(int i) {
 namespace {
 
 // First index in [x, n) whose value is (above = true) or is not (above = false) above the
-// threshold, n if none: eight at a time while none of the eight qualifies.
+// threshold, n if none: eight at a time (two 4-lane compares, GCC vector extensions) while none of
+// the eight qualifies. NaN is "not above" in both the lane and the scalar compare.
 int scan(const float* row, int x, int n, float threshold, bool above) {
+    typedef float F __attribute__((vector_size(16)));
+    typedef int I __attribute__((vector_size(16)));
+    const F t = {threshold, threshold, threshold, threshold};
     for (; x + 8 <= n; x += 8) {
-        int hits = 0;
-        for (int k = 0; k < 8; ++k) hits += (row[x + k] > threshold) == above;
-        if (hits) break;
+        F a, b;
+        std::memcpy(&a, row + x, sizeof a);
+        std::memcpy(&b, row + x + 4, sizeof b);
+        const I hit = above ? ((a > t) | (b > t)) : ~((a > t) & (b > t));
+        std::uint64_t word[2];
+        std::memcpy(word, &hit, sizeof word);
+        if (word[0] | word[1]) break;
     }
     while (x < n && (row[x] > threshold) != above) ++x;
     return x;
+}
+
+// The largest value of row[x0, x1) (finite values: the same value as std::max_element), four
+// lanes at a time: the scalar loop's one max per pixel was a dependency chain.
+float run_max(const float* row, int x0, int x1) {
+    typedef float F __attribute__((vector_size(16)));
+    float best = row[x0];
+    int x = x0;
+    if (x1 - x0 >= 8) {
+        F a, b;
+        std::memcpy(&a, row + x, sizeof a);
+        std::memcpy(&b, row + x + 4, sizeof b);
+        for (x += 8; x + 8 <= x1; x += 8) {
+            F c, d;
+            std::memcpy(&c, row + x, sizeof c);
+            std::memcpy(&d, row + x + 4, sizeof d);
+            a = a < c ? c : a;
+            b = b < d ? d : b;
+        }
+        a = a < b ? b : a;
+        for (int k = 0; k < 4; ++k) best = std::max(best, a[k]);
+    }
+    for (; x < x1; ++x) best = std::max(best, row[x]);
+    return best;
 }
 
 }  // namespace
@@ -70,7 +104,7 @@ void SpotFinder::add_row(int y, const float* row, int n, float threshold) {
               rs.s0,
               x0 * rs.s0 + rs.s1,
               x0 * x0 * rs.s0 + 2 * x0 * rs.s1 + rs.s2,
-              *std::max_element(row + x, row + x1)};
+              run_max(row, x, x1)};
         r.parent = static_cast<int>(runs_.size());
         runs_.push_back(r);
         x = x1;

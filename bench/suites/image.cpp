@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <ctime>
 #include <functional>
 #include <limits>
@@ -67,13 +68,35 @@ void run_case(const char* name, int w, int h, int reps, bool reject = true, doub
     imaging::BeamStats st = analyzer.analyze(v);  // warm-up: buffers sized here
     const double t_analyze = median_seconds([&] { st = analyzer.analyze(v); }, reps);
     const double cpu_analyze = median_cpu_seconds([&] { st = analyzer.analyze(v); }, reps);
-    // The baseline: one read of every pixel, summed so it cannot be optimized away.
+    // The baseline ("memory pass"): every pixel read and summed, so it cannot be optimized away; the
+    // yardstick of the target. Its speed depends on the build (0.37 to 0.65 ms for 2048x2048 uint16
+    // in different builds of the same source, stable within each; the widening sum is compute
+    // bound). Reported beside it: the frame read as 64-bit words into four accumulators, which runs
+    // at the cache's or memory's speed (an 8 MB frame stays in this machine's cache between runs).
     std::uint64_t sink = 0;
-    const double t_pass = median_seconds(
-        [&] { sink += std::accumulate(img.begin(), img.end(), std::uint64_t{0}); }, std::max(reps, 5));
-    const double cpu_pass = median_cpu_seconds(
-        [&] { sink += std::accumulate(img.begin(), img.end(), std::uint64_t{0}); }, std::max(reps, 5));
-    const double bytes = static_cast<double>(img.size() * sizeof(T));
+    const auto pixel_pass = [&] { sink += std::accumulate(img.begin(), img.end(), std::uint64_t{0}); };
+    const std::size_t nbytes = img.size() * sizeof(T);
+    const auto* raw = reinterpret_cast<const unsigned char*>(img.data());
+    const auto word_pass = [&] {
+        std::uint64_t a[4] = {0, 0, 0, 0};
+        std::size_t i = 0;
+        for (; i + 32 <= nbytes; i += 32)
+            for (int k = 0; k < 4; ++k) {
+                std::uint64_t w;
+                std::memcpy(&w, raw + i + 8 * k, 8);
+                a[k] += w;
+            }
+        for (; i < nbytes; ++i) a[0] += raw[i];
+        sink += a[0] + a[1] + a[2] + a[3];
+    };
+    const int pass_reps = std::max(reps, 5);
+    const double t_pixel_pass = median_seconds(pixel_pass, pass_reps);
+    const double t_word_pass = median_seconds(word_pass, pass_reps);
+    const double cpu_pixel_pass = median_cpu_seconds(pixel_pass, pass_reps);
+    const double cpu_word_pass = median_cpu_seconds(word_pass, pass_reps);
+    const double t_pass = t_pixel_pass;
+    const double cpu_pass = cpu_pixel_pass;
+    const double bytes = static_cast<double>(nbytes);
     JsonLine("image", name)
         .add("width", w)
         .add("height", h)
@@ -81,6 +104,9 @@ void run_case(const char* name, int w, int h, int reps, bool reject = true, doub
         .add("hot_fraction", hot_fraction)
         .add("ms_per_frame", t_analyze * 1e3)
         .add("memory_pass_ms", t_pass * 1e3)
+        .add("word_pass_ms", t_word_pass * 1e3)
+        .add("cpu_word_pass_ms", cpu_word_pass * 1e3)
+        .add("cpu_ratio_to_word_pass", cpu_analyze / cpu_word_pass)
         .add("memory_pass_GBps", bytes / t_pass / 1e9)
         .add("ratio_to_memory_pass", t_analyze / t_pass)
         .add("cpu_ms_per_frame", cpu_analyze * 1e3)

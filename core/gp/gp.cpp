@@ -366,8 +366,9 @@ double GaussianProcess::leave_one_out_log_predictive() const {
     if (n == 0) return 0.0;
     // Rasmussen and Williams Eqs. 5.10-5.12: with K the noisy kernel matrix and alpha = K^-1 (y - m),
     // mu_i - y_i = -alpha_i / [K^-1]_ii and sigma_i^2 = 1 / [K^-1]_ii, all from one factorization.
-    const Eigen::MatrixXd Linv = L_.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(n, n));
-    const Eigen::VectorXd kinv_diag = Linv.colwise().squaredNorm().transpose();
+    Eigen::MatrixXd Kinv, scratch;
+    cholesky_inverse(L_, Kinv, scratch);
+    const Eigen::VectorXd kinv_diag = Kinv.diagonal();
     double total = 0.0;
     for (Eigen::Index i = 0; i < n; ++i) {
         const double var = 1.0 / kinv_diag(i);

@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <limits>
 #include <map>
+#include <optional>
 #include <random>
 #include <set>
 #include <sstream>
@@ -160,7 +161,7 @@ struct Agent::Impl {
     double tr_length = 0.4;
     AskReport report;
     RefitReport refit_report;
-    std::vector<ModelHyperparameters> refit_pending;  // filled by train() during one tell
+    std::vector<ModelHyperparameters> refit_pending;  // filled by report_fit() during one tell
 
     Impl(Problem p, AgentOptions o, std::vector<double> x0)
         : problem(std::move(p)),
@@ -267,36 +268,35 @@ struct Agent::Impl {
     }
 
     // Fits the latent GP and its S = 0 restriction and keeps the one with the higher leave-one-out
-    // log predictive probability (Rasmussen and Williams Eq. 5.10-5.12). The MAP fit of d(d-1)/2
-    // rotations to a dozen points always raises the marginal likelihood, so the likelihood cannot
-    // judge them; the held-out predictions can. A tie keeps the simpler ARD kernel.
+    // log predictive probability (Rasmussen and Williams Eq. 5.10-5.12). A MAP fit can use the
+    // d(d-1)/2 rotations to raise the marginal likelihood of a dozen points, so the likelihood cannot
+    // judge them; the held-out predictions can. A tie keeps the simpler ARD kernel. Only the model
+    // in use is reported.
     void train_selected(KernelPair& pair, GPPtr& chosen, const std::vector<Eigen::RowVectorXd>& xs,
                         const std::vector<double>& ys, bool refit) {
         const gp::GPOptions lat = gp_options();
         if (!opt.kernel_selection || lat.kernel.transform != kernel::TransformKind::latent) {
-            train(chosen, xs, ys, refit, lat);
+            if (const auto fr = train(chosen, xs, ys, refit, lat)) report_fit(*chosen, *fr);
             return;
         }
         if (xs.empty()) return;
         gp::GPOptions ard = lat;
         ard.kernel.transform = kernel::TransformKind::ard;
         ard.kernel.latent_groups.clear();
-        const std::size_t from = refit_pending.size();
-        train(pair.latent, xs, ys, refit, lat);
-        train(pair.ard, xs, ys, refit, ard);
-        const double loo_latent = pair.latent->leave_one_out_log_predictive();
-        const double loo_ard = pair.ard->leave_one_out_log_predictive();
-        const bool latent_wins = loo_latent > loo_ard;
+        const auto fit_latent = train(pair.latent, xs, ys, refit, lat);
+        const auto fit_ard = train(pair.ard, xs, ys, refit, ard);
+        const bool latent_wins =
+            pair.latent->leave_one_out_log_predictive() > pair.ard->leave_one_out_log_predictive();
         chosen = latent_wins ? pair.latent : pair.ard;
-        // Report the model in use only.
-        if (refit_pending.size() == from + 2)
-            refit_pending.erase(refit_pending.begin() +
-                                static_cast<std::ptrdiff_t>(from + (latent_wins ? 1 : 0)));
+        if (const auto& fr = latent_wins ? fit_latent : fit_ard) report_fit(*chosen, *fr);
     }
 
-    void train(GPPtr& model, const std::vector<Eigen::RowVectorXd>& xs, const std::vector<double>& ys,
-               bool refit, const gp::GPOptions& options) {
-        if (xs.empty()) return;
+    // Sets the model's data (creating it with `options` when absent) and refits its hyperparameters
+    // when it is new or `refit`; returns the fit's report when it fitted.
+    std::optional<gp::FitReport> train(GPPtr& model, const std::vector<Eigen::RowVectorXd>& xs,
+                                       const std::vector<double>& ys, bool refit,
+                                       const gp::GPOptions& options) {
+        if (xs.empty()) return std::nullopt;
         Eigen::MatrixXd X(static_cast<Eigen::Index>(xs.size()), da);
         Eigen::VectorXd y(static_cast<Eigen::Index>(ys.size()));
         for (std::size_t i = 0; i < xs.size(); ++i) {
@@ -306,13 +306,15 @@ struct Agent::Impl {
         const bool fresh = !model;
         if (fresh) model = std::make_shared<gp::GaussianProcess>(da, options);
         model->set_data(X, y);
-        if (fresh || refit) {
-            gp::FitOptions fo;
-            fo.random_restarts = opt.fit_restarts;
-            fo.seed = opt.seed * 7919u + static_cast<std::uint64_t>(tells);
-            const gp::FitReport fr = model->fit(fo);
-            refit_pending.push_back(describe(*model, "", fr.objective, fr.log_marginal_likelihood));
-        }
+        if (!fresh && !refit) return std::nullopt;
+        gp::FitOptions fo;
+        fo.random_restarts = opt.fit_restarts;
+        fo.seed = opt.seed * 7919u + static_cast<std::uint64_t>(tells);
+        return model->fit(fo);
+    }
+
+    void report_fit(const gp::GaussianProcess& g, const gp::FitReport& fr) {
+        refit_pending.push_back(describe(g, "", fr.objective, fr.log_marginal_likelihood));
     }
 
     static ModelHyperparameters describe(const gp::GaussianProcess& g, std::string name, double objective,

@@ -277,11 +277,11 @@ void Journal::record_refits(const std::vector<Refit>& refits) {
     if (refits.empty()) return;
     std::lock_guard<std::recursive_mutex> lock(m_);
     Transaction tx(db_, path_);
+    Statement ins(db_, "INSERT INTO refits(run_id, samples, model, t) VALUES (?,?,?,?)", path_);
+    Statement val(db_, "INSERT INTO refit_values(refit_id, idx, name, value) VALUES (?,?,?,?)", path_);
     for (const Refit& r : refits) {
-        Statement ins(db_, "INSERT INTO refits(run_id, samples, model, t) VALUES (?,?,?,?)", path_);
         ins.bind(1, r.run_id).bind(2, r.samples).bind(3, r.model).bind(4, r.t == 0 ? unix_now() : r.t).run();
         const std::int64_t id = sqlite3_last_insert_rowid(db_);
-        Statement val(db_, "INSERT INTO refit_values(refit_id, idx, name, value) VALUES (?,?,?,?)", path_);
         for (std::size_t i = 0; i < r.hyperparameters.size(); ++i)
             val.bind(1, id)
                 .bind(2, static_cast<int>(i))

@@ -50,7 +50,7 @@ float select_kth(std::span<const float> s, std::size_t k) {
 
 }  // namespace
 
-double quantile(std::span<float> s, double q) {
+double quantile(std::span<const float> s, double q) {
     const std::size_t n = s.size();
     if (n == 0) return std::nan("");
     q = std::clamp(q, 0.0, 1.0);

@@ -9,9 +9,9 @@ namespace alignd::imaging::robust {
 // The q-quantile (0 <= q <= 1) of the samples (NaN-free). Integer-valued camera data has
 // ties, so the quantile is interpolated inside the run of equal values as if each integer stood for
 // the unit interval around it (mid-rank); for tie-free data it is the order statistic.
-double quantile(std::span<float> samples, double q);
+double quantile(std::span<const float> samples, double q);
 
-inline double median(std::span<float> samples) {
+inline double median(std::span<const float> samples) {
     return quantile(samples, 0.5);
 }
 

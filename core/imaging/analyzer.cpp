@@ -295,40 +295,49 @@ template <class T>
     for (int i = 0; i < 8; ++i) fmax[i] = kLow;
     V imax = zero;
     bool seen = false;  // an unflagged block went into imax
+    // Saturation counted in the blocks' lanes (v >= from: max(v, from) == v), each lane counting
+    // at most one pixel per block, so a lane cannot wrap when the row has fewer than max(T) blocks
+    // (otherwise the separate count below runs).
+    const bool sat_lanes = saturated && sat_from <= std::numeric_limits<T>::max() &&
+                           n / L < static_cast<int>(std::numeric_limits<T>::max());
+    V sat_from_v = zero, sat_count = zero;
+    if (sat_lanes)
+        for (int i = 0; i < L; ++i) sat_from_v[i] = static_cast<T>(sat_from);
     int count = 0;
     x = 0;
     using M = decltype(V{} > V{});
     const M none{};
     // One block at xb: its out values and maxima (float b##j, integer bi##j), and its candidate
     // lanes f##j (none when not rejecting).
-#define ALIGND_BLOCK(j, xb)                                                    \
-    F b##j = fmax;                                                             \
-    V bi##j = zero;                                                            \
-    M f##j = none;                                                             \
-    if (write_out) {                                                           \
-        for (int c = 0; c < L; c += 8) {                                       \
-            R raw;                                                             \
-            F r;                                                               \
-            std::memcpy(&raw, cur + (xb) + c, sizeof raw);                     \
-            std::memcpy(&r, ramp + (xb) + c, sizeof r);                        \
-            const F val = __builtin_convertvector(raw, F) - (row_bg + gx * r); \
-            std::memcpy(out + (xb) + c, &val, sizeof val);                     \
-            b##j = b##j < val ? val : b##j;                                    \
-        }                                                                      \
-    }                                                                          \
-    {                                                                          \
-        ALIGND_LOAD(v, cur + (xb));                                            \
-        bi##j = v;                                                             \
-        if (reject) {                                                          \
-            ALIGND_LOAD(m0, mid + (xb));                                       \
-            ALIGND_LOAD(m1, mid + (xb) + 1);                                   \
-            ALIGND_LOAD(m2, mid + (xb) + 2);                                   \
-            const V lo01 = m0 < m1 ? m0 : m1, hi01 = m0 < m1 ? m1 : m0;        \
-            const V lo = lo01 < m2 ? lo01 : m2, hi = hi01 < m2 ? m2 : hi01;    \
-            const V lk = lo + k, vk = v + k;                                   \
-            const V lks = lk < lo ? top : lk, vks = vk < v ? top : vk;         \
-            f##j = (v > lks) | (hi > vks);                                     \
-        }                                                                      \
+#define ALIGND_BLOCK(j, xb)                                                      \
+    F b##j = fmax;                                                               \
+    V bi##j = zero;                                                              \
+    M f##j = none;                                                               \
+    if (write_out) {                                                             \
+        for (int c = 0; c < L; c += 8) {                                         \
+            R raw;                                                               \
+            F r;                                                                 \
+            std::memcpy(&raw, cur + (xb) + c, sizeof raw);                       \
+            std::memcpy(&r, ramp + (xb) + c, sizeof r);                          \
+            const F val = __builtin_convertvector(raw, F) - (row_bg + gx * r);   \
+            std::memcpy(out + (xb) + c, &val, sizeof val);                       \
+            b##j = b##j < val ? val : b##j;                                      \
+        }                                                                        \
+    }                                                                            \
+    {                                                                            \
+        ALIGND_LOAD(v, cur + (xb));                                              \
+        bi##j = v;                                                               \
+        if (sat_lanes) sat_count -= (V)((v > sat_from_v ? v : sat_from_v) == v); \
+        if (reject) {                                                            \
+            ALIGND_LOAD(m0, mid + (xb));                                         \
+            ALIGND_LOAD(m1, mid + (xb) + 1);                                     \
+            ALIGND_LOAD(m2, mid + (xb) + 2);                                     \
+            const V lo01 = m0 < m1 ? m0 : m1, hi01 = m0 < m1 ? m1 : m0;          \
+            const V lo = lo01 < m2 ? lo01 : m2, hi = hi01 < m2 ? m2 : hi01;      \
+            const V lk = lo + k, vk = v + k;                                     \
+            const V lks = lk < lo ? top : lk, vks = vk < v ? top : vk;           \
+            f##j = (v > lks) | (hi > vks);                                       \
+        }                                                                        \
     }
     // The contrast terms, only where the kr test flagged (their thresholds are >= k, so the refined
     // lanes are a subset): the exact flags of the bound above, off the common path.
@@ -415,7 +424,13 @@ template <class T>
     else
         row_max = std::max(row_max, tail_max);
     *block_count = count;
-    if (saturated && sat_from <= std::numeric_limits<T>::max()) {
+    if (sat_lanes) {
+        long sat = 0;
+        for (int i = 0; i < L; ++i) sat += static_cast<long>(sat_count[i]);
+        const T from = static_cast<T>(sat_from);
+        for (int t = x; t < n; ++t) sat += cur[t] >= from;
+        *saturated += sat;
+    } else if (saturated && sat_from <= std::numeric_limits<T>::max()) {
         const T from = static_cast<T>(sat_from);
         int sat = 0;
         for (int i = 0; i < n; ++i) sat += cur[i] >= from;
@@ -642,6 +657,18 @@ struct Analyzer::Impl {
     std::vector<float> ramp;                  // x = 0..n-1
     std::vector<float> samples, tmp, bx, by;  // background and residual samples
     std::vector<float> xs, xs2;               // window column coordinates and their squares
+    // Row sums of the window moments kept within a frame, for a few column ranges: the ISO
+    // iteration's windows mostly differ in a few rows, and the pass after the pedestal repeats the
+    // last window (the pedestal is removed from the totals, not the rows). A row's sums depend only
+    // on the frame, the row and the columns, so a kept one is the one recomputing would give.
+    struct RowSumsCache {
+        int x0 = -1, x1 = -1;
+        unsigned frame = 0, last_use = 0;
+        std::vector<RowSums> sums;
+        std::vector<unsigned> stamp;  // == frame where sums[y] is valid
+    };
+    std::array<RowSumsCache, 4> row_cache;
+    unsigned frame_serial = 0, cache_clock = 0;
     std::vector<double> proj_x, proj_y;
     std::vector<float> col_buf;  // column sums of the window (a vector: keeps its capacity)
     SpotFinder spot_finder;
@@ -824,10 +851,30 @@ Moments Analyzer::Impl::window_moments(const Rect& r, float threshold) {
         xs2[i] = xs[i] * xs[i];
     }
     Eigen::Map<const Eigen::ArrayXf> X(xs.data(), w), X2(xs2.data(), w);
+    RowSumsCache* cache = nullptr;
+    if (!opt.threshold_moments) {
+        for (RowSumsCache& c : row_cache)
+            if (c.frame == frame_serial && c.x0 == r.x0 && c.x1 == r.x1) cache = &c;
+        if (!cache) {
+            cache = &row_cache[0];
+            for (RowSumsCache& c : row_cache)
+                if (c.frame != frame_serial || c.last_use < cache->last_use) cache = &c;
+            cache->x0 = r.x0;
+            cache->x1 = r.x1;
+            std::fill(cache->stamp.begin(), cache->stamp.end(), 0u);
+            cache->frame = frame_serial;
+        }
+        cache->last_use = ++cache_clock;
+    }
     double S0 = 0, Sx = 0, Sxx = 0, Sy = 0, Syy = 0, Sxy = 0;
     for (int y = r.y0; y < r.y1; ++y) {
         double s0, s1, s2;
-        if (lazy && !opt.threshold_moments) {
+        if (cache && cache->stamp[static_cast<std::size_t>(y)] == frame_serial) {
+            const RowSums& rs = cache->sums[static_cast<std::size_t>(y)];
+            s0 = rs.s0;
+            s1 = rs.s1;
+            s2 = rs.s2;
+        } else if (lazy && !opt.threshold_moments) {
             const RowSums rs = lazy_row_moments(y, r.x0, w);
             s0 = rs.s0;
             s1 = rs.s1;
@@ -844,6 +891,10 @@ Moments Analyzer::Impl::window_moments(const Rect& r, float threshold) {
             s0 = rs.s0;
             s1 = rs.s1;
             s2 = rs.s2;
+        }
+        if (cache) {
+            cache->sums[static_cast<std::size_t>(y)] = RowSums{s0, s1, s2};
+            cache->stamp[static_cast<std::size_t>(y)] = frame_serial;
         }
         const double yd = y - y_ref;
         S0 += s0;
@@ -1093,6 +1144,16 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
     float threshold = opt.threshold == ThresholdMethod::noise ? static_cast<float>(opt.threshold_k * noise)
                                                               : -std::numeric_limits<float>::infinity();
     spot_finder.begin();
+    ++frame_serial;  // no row sums of an earlier frame are kept (0 is never a frame's serial)
+    if (frame_serial == 0) {
+        for (RowSumsCache& c : row_cache) c.frame = 0;
+        frame_serial = 1;
+    }
+    // Every slot sized now: a slot first used on a later frame must not allocate.
+    for (RowSumsCache& c : row_cache) {
+        c.sums.resize(static_cast<std::size_t>(m));
+        c.stamp.resize(static_cast<std::size_t>(m));
+    }
     auto load_ring = [&](int y) {
         float* r = ring[y % 3].data();
         load(y, r + 1, check_sat ? sat_ring[y % 3].data() : nullptr, 0, n);

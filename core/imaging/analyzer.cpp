@@ -440,6 +440,31 @@ template <class T>
 #undef ALIGND_LOAD
 }
 
+// The first index in [0, n) with p[x] > t, n if none; the last one, -1 if none. The largest of 32
+// values per test (a reduction the compiler vectorizes) while none qualifies.
+template <class T>
+int first_above(const T* p, int n, T t) {
+    int x = 0;
+    for (; x + 32 <= n; x += 32) {
+        T top = 0;
+        for (int i = 0; i < 32; ++i) top = std::max(top, p[x + i]);
+        if (top > t) break;
+    }
+    while (x < n && !(p[x] > t)) ++x;
+    return x;
+}
+template <class T>
+int last_above(const T* p, int n, T t) {
+    int x = n;  // p[x..n) holds none
+    for (; x >= 32; x -= 32) {
+        T top = 0;
+        for (int i = 0; i < 32; ++i) top = std::max(top, p[x - 32 + i]);
+        if (top > t) break;
+    }
+    while (x > 0 && !(p[x - 1] > t)) --x;
+    return x - 1;
+}
+
 // A row of the working frame recomputed from the raw row: the same float expression as the pass
 // (float(v) is exact), so a recomputed row equals the one the pass produced, before replacements.
 template <class T>
@@ -1143,7 +1168,7 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
     const bool threshold_known = opt.threshold != ThresholdMethod::peak_fraction;
     float threshold = opt.threshold == ThresholdMethod::noise ? static_cast<float>(opt.threshold_k * noise)
                                                               : -std::numeric_limits<float>::infinity();
-    spot_finder.begin();
+    spot_finder.begin(n);
     ++frame_serial;  // no row sums of an earlier frame are kept (0 is never a frame's serial)
     if (frame_serial == 0) {
         for (RowSumsCache& c : row_cache) c.frame = 0;
@@ -1166,12 +1191,16 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
     float peak = -std::numeric_limits<float>::infinity();
     int peak_row = 0;
     long rejected = 0, saturated = 0;
-    auto finish_row = [&](int y, float row_max, const float* out) {
+    auto finish_row_range = [&](int y, float row_max, const float* out, int x0, int count) {
         if (row_max > peak) {
             peak = row_max;
             peak_row = y;
         }
-        if (threshold_known && row_max > threshold) spot_finder.add_row(y, out, n, threshold);
+        if (threshold_known && row_max > threshold && count > 0)
+            spot_finder.add_row(y, out, count, threshold, x0);
+    };
+    auto finish_row = [&](int y, float row_max, const float* out) {
+        finish_row_range(y, row_max, out, 0, n);
     };
     // The integer pass (lazy: see work_row), with the same float results as the general one. A NaN
     // kr flags nothing in the float bound, so rejection is then skipped here too.
@@ -1257,7 +1286,31 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
             }
             patch_begin[static_cast<std::size_t>(y) + 1] = static_cast<int>(patches.size());
             const bool beam_row = threshold_known && row_max > threshold;
-            finish_row(y, row_max, write_out || !beam_row ? out : work_row(y, 0, n));
+            if (beam_row && !write_out) {
+                // Only the columns that can be above threshold are recomputed and scanned: with
+                // gx = 0 a pixel is above iff fl(v - row_bg) > threshold, which needs v > threshold
+                // + row_bg (rounding is monotone and threshold a float), so v > t is necessary for
+                // t = floor(threshold + row_bg) - 1; replaced pixels above threshold widen the range.
+                const double t = std::floor(static_cast<double>(threshold) + static_cast<double>(row_bg)) - 1;
+                int xa = 0, xb = n;
+                if (t >= 0 && t < kMax) {
+                    xa = first_above(cur, n, static_cast<T>(t));
+                    xb = last_above(cur, n, static_cast<T>(t)) + 1;
+                    for (int i = patch_begin[y]; i < static_cast<int>(patches.size()); ++i) {
+                        const Patch& p = patches[static_cast<std::size_t>(i)];
+                        if (p.value > threshold) {
+                            xa = std::min(xa, p.x);
+                            xb = std::max(xb, p.x + 1);
+                        }
+                    }
+                }
+                if (xa < xb)
+                    finish_row_range(y, row_max, work_row(y, xa, xb - xa), xa, xb - xa);
+                else
+                    finish_row_range(y, row_max, out, 0, 0);
+            } else {
+                finish_row(y, row_max, out);
+            }
         }
         patch_begin[static_cast<std::size_t>(m)] = static_cast<int>(patches.size());
     };

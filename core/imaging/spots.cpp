@@ -8,7 +8,19 @@
 
 namespace alignd::imaging {
 
-void SpotFinder::begin() {
+void SpotFinder::size_ramps(int n) {
+    if (static_cast<int>(ramp_.size()) >= n) return;
+    const std::size_t old = ramp_.size();
+    ramp_.resize(static_cast<std::size_t>(n));
+    ramp2_.resize(static_cast<std::size_t>(n));
+    for (std::size_t i = old; i < ramp_.size(); ++i) {
+        ramp_[i] = static_cast<float>(i);
+        ramp2_[i] = static_cast<float>(i * i);
+    }
+}
+
+void SpotFinder::begin(int width) {
+    size_ramps(width);
     // Room for a noisy frame's runs up front: growth after warm-up would be a per-frame allocation.
     if (runs_.capacity() < 4096) {
         runs_.reserve(4096);
@@ -77,16 +89,8 @@ float run_max(const float* row, int x0, int x1) {
 
 }  // namespace
 
-void SpotFinder::add_row(int y, const float* row, int n, float threshold) {
-    if (static_cast<int>(ramp_.size()) < n) {
-        const std::size_t old = ramp_.size();
-        ramp_.resize(static_cast<std::size_t>(n));
-        ramp2_.resize(static_cast<std::size_t>(n));
-        for (std::size_t i = old; i < ramp_.size(); ++i) {
-            ramp_[i] = static_cast<float>(i);
-            ramp2_[i] = static_cast<float>(i * i);
-        }
-    }
+void SpotFinder::add_row(int y, const float* row, int n, float threshold, int col0) {
+    size_ramps(n);
     const int begin = static_cast<int>(runs_.size());
     int x = 0;
     while (x < n) {
@@ -96,10 +100,10 @@ void SpotFinder::add_row(int y, const float* row, int n, float threshold) {
         // Run sums in run-local coordinates i = x - x0 (small, exact in float), shifted in double:
         // sum w x = x0 S0 + S1, sum w x^2 = x0^2 S0 + 2 x0 S1 + S2.
         const RowSums rs = row_moments(row + x, ramp_.data(), ramp2_.data(), x1 - x);
-        const double x0 = x;
+        const double x0 = col0 + x;
         Run r{y,
-              x,
-              x1 - 1,
+              col0 + x,
+              col0 + x1 - 1,
               begin,
               rs.s0,
               x0 * rs.s0 + rs.s1,

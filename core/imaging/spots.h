@@ -18,9 +18,11 @@ struct Spot {
 
 class SpotFinder {
 public:
-    void begin();
-    // Row y (rows come in increasing order, each once) of n background-subtracted values.
-    void add_row(int y, const float* row, int n, float threshold);
+    // Starts a frame whose rows have up to `width` columns (sizes the buffers up front).
+    void begin(int width = 0);
+    // Row y (rows come in increasing order, each once) of n background-subtracted values, those of
+    // columns x0 .. x0 + n - 1 (the caller may leave out columns that cannot be above threshold).
+    void add_row(int y, const float* row, int n, float threshold, int x0 = 0);
     // The components, in no particular order; valid until the next begin().
     std::span<const Spot> finish();
 
@@ -32,6 +34,7 @@ private:
         float peak;
     };
     int find(int i);
+    void size_ramps(int n);
     std::vector<Run> runs_;
     std::vector<int> slot_;
     std::vector<Spot> spots_;

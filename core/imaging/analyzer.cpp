@@ -1226,9 +1226,6 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
                 ++shift;
             if (std::ldexp(1.0f, -shift) > contrast) shift = -1;
         }
-        // Float copies of a flagged block's three rows, columns x0 - 1 .. x1 (edges replicated), in
-        // the ring layout the float bound and replace_outliers read (index i = column x0 - 1 + i).
-        float lu[span + 2], lc[span + 2], ld[span + 2], lmid[span + 2], lout[span];
         for (int y = 0; y < m; ++y) {
             const T* up = raw_row<T>(y > 0 ? y - 1 : 0);
             const T* cur = raw_row<T>(y);
@@ -1255,34 +1252,68 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
             float row_max = K.pass(up, cur, down, n, reject_int, kr_int, bmax, row_contrast ? shift : -1,
                                    mid.data(), int_blocks.data(), &blocks, row_bg, gx, ramp.data(), write_out,
                                    out, sat_from, check_sat ? &saturated : nullptr);
+            // A flagged block: its pixels that pass the integer pre-filter (the kernel's test, kr and
+            // contrast terms, scalar) go one by one through the float bound and the exact test of
+            // replace_outliers on their own 3x3 neighbourhood in float (columns clamped at the ROI
+            // edge, as the ring's replicated edges); by the pre-filter's proof no other pixel of the
+            // block can pass the float bound, so the replaced set and values are those of the float
+            // path. Patches stay in column order.
+            const int kth = static_cast<int>(kr_int);
+            const int sh = row_contrast ? shift : -1;
+            const int B = static_cast<int>(bmax);
+            const T* __restrict md = mid.data();
             for (int i = 0; i < blocks; ++i) {
-                const int x0 = int_blocks[i], x1 = std::min(n, x0 + span), w = x1 - x0;
-                if (x0 >= 1 && x1 + 1 <= n && w == span) {
-                    // Interior block: a fixed-length conversion the compiler vectorizes.
-                    for (int c = 0; c < span + 2; ++c) {
-                        lu[c] = static_cast<float>(up[x0 - 1 + c]);
-                        lc[c] = static_cast<float>(cur[x0 - 1 + c]);
-                        ld[c] = static_cast<float>(down[x0 - 1 + c]);
+                const int x0 = int_blocks[i], x1 = std::min(n, x0 + span);
+                const std::size_t first_patch = patches.size();
+                // Branch-free (the compiler vectorizes it): noise makes these tests unpredictable.
+                std::uint8_t pass[span];
+                for (int c = 0; c < x1 - x0; ++c) {
+                    const int x = x0 + c;
+                    const int a = md[x], b = md[x + 1], d = md[x + 2];
+                    const int l2 = a < b ? a : b, h2 = a < b ? b : a;
+                    const int lo = l2 < d ? l2 : d, hi = h2 < d ? d : h2;
+                    const int v = cur[x];
+                    int th = kth, td = kth;
+                    if (sh >= 0) {
+                        const int lvl = lo > B ? lo - B : 0;
+                        const int lh = (lvl >> sh) - 1, ld = (lvl >> (sh + 1)) - 1;
+                        th = lh > kth ? lh : kth;
+                        td = ld > kth ? ld : kth;
                     }
-                } else {
-                    for (int c = 0; c < w + 2; ++c) {
-                        const int xx = std::clamp(x0 - 1 + c, 0, n - 1);
-                        lu[c] = static_cast<float>(up[xx]);
-                        lc[c] = static_cast<float>(cur[xx]);
-                        ld[c] = static_cast<float>(down[xx]);
-                    }
+                    pass[c] = static_cast<std::uint8_t>((v > lo + th) | (hi > v + td));
                 }
-                column_median(lu, lc, ld, w + 2, lmid);
-                if (!write_out)
-                    for (int x = x0; x < x1; ++x) out[x] = lc[x - x0 + 1] - (row_bg + gx * ramp[x]);
-                // The float bound in 8-lane blocks, then the exact test on its candidates; both
-                // index the block from x0 (ramp and out shifted alike, patches shifted back).
-                const int sub = subtract_and_flag(lc, lmid, ramp.data() + x0, w, row_bg, gx, kr, contrast,
-                                                  lout, flag_blocks.data());
-                rejected += replace_outliers(lu, lc, ld, lmid, flag_blocks.data(), sub, ramp.data() + x0, w,
-                                             row_bg, gx, kr, contrast, out + x0, nullptr, level,
-                                             check_sat ? &saturated : nullptr, &patches, x0);
-                for (int x = x0; x < x1; ++x) row_max = std::max(row_max, out[x]);
+                for (int x = x0; x < x1; ++x) {
+                    if (!pass[x - x0]) continue;
+                    float nu[3], nc[3], nd[3], nm[3];
+                    for (int c = 0; c < 3; ++c) {
+                        const int xx = std::clamp(x - 1 + c, 0, n - 1);
+                        nu[c] = static_cast<float>(up[xx]);
+                        nc[c] = static_cast<float>(cur[xx]);
+                        nd[c] = static_cast<float>(down[xx]);
+                    }
+                    column_median(nu, nc, nd, 3, nm);
+                    const int one_block = 0;
+                    rejected += replace_outliers(nu, nc, nd, nm, &one_block, 1, ramp.data() + x, 1, row_bg,
+                                                 gx, kr, contrast, out + x, nullptr, level,
+                                                 check_sat ? &saturated : nullptr, &patches, x);
+                }
+                if (write_out) {
+                    for (int x = x0; x < x1; ++x) row_max = std::max(row_max, out[x]);
+                } else {
+                    // gx = 0: an unreplaced pixel's value float(v) - row_bg is monotone in v.
+                    std::size_t q = first_patch;
+                    bool kept = false;
+                    T top_v = 0;
+                    for (int x = x0; x < x1; ++x) {
+                        if (q < patches.size() && patches[q].x == x) {
+                            row_max = std::max(row_max, patches[q++].value);
+                            continue;
+                        }
+                        top_v = std::max(top_v, cur[x]);
+                        kept = true;
+                    }
+                    if (kept) row_max = std::max(row_max, static_cast<float>(top_v) - row_bg);
+                }
             }
             patch_begin[static_cast<std::size_t>(y) + 1] = static_cast<int>(patches.size());
             const bool beam_row = threshold_known && row_max > threshold;

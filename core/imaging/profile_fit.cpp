@@ -3,20 +3,29 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace alignd::imaging {
 namespace {
 
-double sse(std::span<const double> v, double x0, const Eigen::Vector4d& p) {
+// Sum of squared residuals at p; the Gaussian factors go to `e` (when not null), so that the next
+// Jacobian at an accepted p reuses them (the same expressions, so the same values).
+double sse(std::span<const double> v, double x0, const Eigen::Vector4d& p, double* e = nullptr) {
     const double inv2s2 = 0.5 / (p[3] * p[3]);
     double s = 0;
     for (std::size_t i = 0; i < v.size(); ++i) {
         const double dx = x0 + static_cast<double>(i) - p[2];
-        const double r = v[i] - (p[0] + p[1] * std::exp(-dx * dx * inv2s2));
+        const double g = std::exp(-dx * dx * inv2s2);
+        if (e) e[i] = g;
+        const double r = v[i] - (p[0] + p[1] * g);
         s += r * r;
     }
     return s;
 }
+
+// Profiles up to this length keep their Gaussian factors between the cost and the Jacobian (on the
+// stack: the fit allocates nothing); longer ones recompute them.
+constexpr std::size_t kCached = 4096;
 
 }  // namespace
 
@@ -39,7 +48,11 @@ ProfileFit fit_gaussian_profile(std::span<const double> v, double x0, double cen
     Eigen::Vector4d p(ends, vmax - ends, center_guess, sigma_guess);
     if (p[1] <= 0) return out;
 
-    double cost = sse(v, x0, p);
+    double cache[2][kCached];
+    const bool cached = n <= kCached;
+    double* cur = cached ? cache[0] : nullptr;      // factors at p
+    double* trial_e = cached ? cache[1] : nullptr;  // factors at the trial point
+    double cost = sse(v, x0, p, cur);
     double lambda = 1e-3;
     Eigen::Matrix4d JtJ;
     Eigen::Vector4d Jtr;
@@ -51,7 +64,7 @@ ProfileFit fit_gaussian_profile(std::span<const double> v, double x0, double cen
         const double s = p[3], inv2s2 = 0.5 / (s * s);
         for (std::size_t i = 0; i < n; ++i) {
             const double dx = x0 + static_cast<double>(i) - p[2];
-            const double e = std::exp(-dx * dx * inv2s2);
+            const double e = cached ? cur[i] : std::exp(-dx * dx * inv2s2);
             const double model = p[0] + p[1] * e;
             Eigen::Vector4d J(1.0, e, p[1] * e * dx / (s * s), p[1] * e * dx * dx / (s * s * s));
             JtJ.noalias() += J * J.transpose();
@@ -70,8 +83,9 @@ ProfileFit fit_gaussian_profile(std::span<const double> v, double x0, double cen
                 lambda *= 10;
                 continue;
             }
-            const double c = sse(v, x0, trial);
+            const double c = sse(v, x0, trial, trial_e);
             if (c < cost) {
+                std::swap(cur, trial_e);
                 const double rel = (cost - c) / std::max(cost, 1e-300);
                 const double move = std::fabs(step[2]) + std::fabs(step[3]);
                 p = trial;

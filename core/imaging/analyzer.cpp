@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/imaging/gaussian2d_fit.h"
 #include "core/imaging/profile_fit.h"
 #include "core/imaging/robust.h"
 #include "core/imaging/row_sums.h"
@@ -695,7 +696,8 @@ struct Analyzer::Impl {
     std::array<RowSumsCache, 4> row_cache;
     unsigned frame_serial = 0, cache_clock = 0;
     std::vector<double> proj_x, proj_y;
-    std::vector<float> col_buf;  // column sums of the window (a vector: keeps its capacity)
+    std::vector<float> fit2d_values;  // the 2-D fit's window, row by row
+    std::vector<float> col_buf;       // column sums of the window (a vector: keeps its capacity)
     SpotFinder spot_finder;
 
     // Per-frame state.
@@ -1159,6 +1161,11 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
     for (auto* v : {&xs, &xs2, &col_buf}) v->reserve(static_cast<std::size_t>(n));
     proj_x.reserve(static_cast<std::size_t>(n));
     proj_y.reserve(static_cast<std::size_t>(m));
+    {
+        // The 2-D fit's window (+-4 sigma, window_around) is at most this large.
+        const std::size_t side = static_cast<std::size_t>(std::ceil(8 * opt.fit_2d_max_sigma)) + 4;
+        fit2d_values.reserve(std::min(side * side, npix));
+    }
     col_mid.resize(static_cast<std::size_t>(n) + 2);
     flag_blocks.resize(static_cast<std::size_t>(n) / 8 + 1);
     if (ramp.size() != static_cast<std::size_t>(n)) {
@@ -1461,6 +1468,39 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
         if (fy.ok) {
             st.fit_sigma_y = fy.sigma;
             st.fit_centroid_y = ry + fy.center;
+        }
+        // A small spot: the 2-D fit over +-4 fit-sigma, started from the projections' fits. The
+        // projections sum the band's background noise into every sample; the 2-D fit weighs each
+        // pixel once (docs/imaging.md: ~1.03x the Cramer-Rao bound at SNR 10, the projections
+        // ~1.4x). Not in threshold_moments mode: a cut would bias the model fit.
+        if (st.fit_ok && opt.fit_2d_max_sigma > 0 && !opt.threshold_moments &&
+            std::max(fx.sigma, fy.sigma) <= opt.fit_2d_max_sigma) {
+            Moments g;
+            g.cx = fx.center;
+            g.cy = fy.center;
+            g.vxx = fx.sigma * fx.sigma;
+            g.vyy = fy.sigma * fy.sigma;
+            const Rect r = window_around(g, 2.0);
+            const int w = r.width(), h = r.height();
+            fit2d_values.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+            const float ped = static_cast<float>(pedestal);
+            for (int y = r.y0; y < r.y1; ++y) {
+                const float* row = work_row(y, r.x0, w);
+                float* dst =
+                    fit2d_values.data() + static_cast<std::size_t>(y - r.y0) * static_cast<std::size_t>(w);
+                for (int i = 0; i < w; ++i) dst[i] = row[i] - ped;
+            }
+            // The projection's amplitude is A sqrt(2 pi) sigma_y over the band (99.7 % of it).
+            const double amp = fx.amplitude / (std::sqrt(2 * M_PI) * fy.sigma);
+            const Gaussian2dFit f2 = fit_gaussian_2d(fit2d_values, w, h, r.x0, r.y0, fx.center, fy.center,
+                                                     fx.sigma, fy.sigma, amp);
+            if (f2.ok) {
+                st.fit_sigma_x = std::sqrt(f2.vxx);
+                st.fit_sigma_y = std::sqrt(f2.vyy);
+                st.fit_centroid_x = rx + f2.center_x;
+                st.fit_centroid_y = ry + f2.center_y;
+                st.fit_2d = true;
+            }
         }
     }
 

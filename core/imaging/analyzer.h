@@ -46,9 +46,12 @@ struct BeamStats {
     double sigma_xy = 0;       // covariance_xy / (sigma_x sigma_y): NDPluginStats' SigmaXY
 
     // Gaussian + constant fit of each projection over the window (pixels); NaN when the fit failed.
+    // For a small spot (both sigmas <= fit_2d_max_sigma) the 2-D Gaussian fit's marginal sigmas and
+    // centre instead, when it converged (fit_2d true).
     double fit_sigma_x = 0, fit_sigma_y = 0;
     double fit_centroid_x = 0, fit_centroid_y = 0;
     bool fit_ok = false;
+    bool fit_2d = false;
 
     double background = 0;  // background level at the ROI centre (counts)
     double noise = 0;       // background noise per pixel (counts, robust)

@@ -111,6 +111,7 @@ const std::vector<std::string_view>& option_keys() {
                                                     "window_widths",
                                                     "window_max_iterations",
                                                     "gaussian_fit",
+                                                    "fit_2d_max_sigma",
                                                     "saturation_level",
                                                     "saturated_fraction",
                                                     "clip_margin",
@@ -184,6 +185,8 @@ void set_option(AnalysisOptions& o, std::string_view key_in, std::string_view v)
         o.window_max_iterations = to_int(key, v);
     else if (key == "gaussian_fit")
         o.gaussian_fit = to_bool(key, v);
+    else if (key == "fit_2d_max_sigma")
+        o.fit_2d_max_sigma = to_double(key, v);
     else if (key == "saturation_level")
         o.saturation_level = to_double(key, v);
     else if (key == "saturated_fraction")
@@ -225,6 +228,8 @@ void validate(const AnalysisOptions& o) {
     if (!(o.threshold_fraction > 0 && o.threshold_fraction < 1)) fail("threshold_fraction must be in (0, 1)");
     if (!(o.window_widths >= 0.5)) fail("window_widths must be >= 0.5 (beam widths d = 4 sigma)");
     if (o.window_max_iterations < 1) fail("window_max_iterations must be >= 1");
+    if (!(o.fit_2d_max_sigma >= 0 && o.fit_2d_max_sigma <= 50))
+        fail("fit_2d_max_sigma must be in [0, 50] px");
     if (!(o.saturation_level >= 0)) fail("saturation_level must be >= 0");
     if (!(o.saturated_fraction >= 0 && o.saturated_fraction < 1))
         fail("saturated_fraction must be in [0, 1)");

@@ -70,6 +70,10 @@ struct AnalysisOptions {
     int window_max_iterations = 20;
 
     bool gaussian_fit = true;  // Gaussian + pedestal fit of the x and y projections
+    // Spots whose projection-fit sigmas are both at most this (px) are refitted by a 2-D Gaussian
+    // (+ pedestal, full covariance) over +-4 sigma, which then gives fit_sigma and fit_centroid:
+    // at SNR 10 it is ~30 % more precise for small spots (docs/imaging.md). 0: never; at most 50.
+    double fit_2d_max_sigma = 6.0;
 
     // Quality labels.
     // Raw counts at which a pixel is saturated; 0: the pixel type's full scale (none for floats).

@@ -60,6 +60,7 @@ std::string beam_stats_json(const imaging::BeamStats& s) {
     field("fit_centroid_x", num(s.fit_centroid_x));
     field("fit_centroid_y", num(s.fit_centroid_y));
     field("fit_ok", s.fit_ok ? "true" : "false");
+    field("fit_2d", s.fit_2d ? "true" : "false");
     field("background", num(s.background));
     field("noise", num(s.noise));
     field("snr", num(s.snr));

@@ -696,8 +696,9 @@ struct Analyzer::Impl {
     std::array<RowSumsCache, 4> row_cache;
     unsigned frame_serial = 0, cache_clock = 0;
     std::vector<double> proj_x, proj_y;
-    std::vector<float> fit2d_values;  // the 2-D fit's window, row by row
-    std::vector<float> col_buf;       // column sums of the window (a vector: keeps its capacity)
+    std::vector<float> fit2d_values;    // the 2-D fit's window, row by row
+    std::vector<double> fit2d_scratch;  // its Gaussian factors (two per pixel)
+    std::vector<float> col_buf;         // column sums of the window (a vector: keeps its capacity)
     SpotFinder spot_finder;
 
     // Per-frame state.
@@ -1165,6 +1166,7 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
         // The 2-D fit's window (+-4 sigma, window_around) is at most this large.
         const std::size_t side = static_cast<std::size_t>(std::ceil(8 * opt.fit_2d_max_sigma)) + 4;
         fit2d_values.reserve(std::min(side * side, npix));
+        fit2d_scratch.reserve(2 * std::min(side * side, npix));
     }
     col_mid.resize(static_cast<std::size_t>(n) + 2);
     flag_blocks.resize(static_cast<std::size_t>(n) / 8 + 1);
@@ -1492,8 +1494,9 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
             }
             // The projection's amplitude is A sqrt(2 pi) sigma_y over the band (99.7 % of it).
             const double amp = fx.amplitude / (std::sqrt(2 * M_PI) * fy.sigma);
+            fit2d_scratch.resize(2 * fit2d_values.size());
             const Gaussian2dFit f2 = fit_gaussian_2d(fit2d_values, w, h, r.x0, r.y0, fx.center, fy.center,
-                                                     fx.sigma, fy.sigma, amp);
+                                                     fx.sigma, fy.sigma, amp, fit2d_scratch);
             if (f2.ok) {
                 st.fit_sigma_x = std::sqrt(f2.vxx);
                 st.fit_sigma_y = std::sqrt(f2.vyy);

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace alignd::imaging {
 namespace {
@@ -10,7 +11,8 @@ namespace {
 // Parameters: pedestal, amplitude, cx, cy, and the inverse covariance a, b, c.
 using Params = Eigen::Matrix<double, 7, 1>;
 
-double sse(std::span<const float> v, int w, int h, double x0, double y0, const Params& p) {
+// Sum of squared residuals at p; the Gaussian factors go to `e` when it is not null.
+double sse(std::span<const float> v, int w, int h, double x0, double y0, const Params& p, double* e) {
     double s = 0;
     for (int j = 0; j < h; ++j) {
         const double dy = y0 + j - p[3];
@@ -19,7 +21,11 @@ double sse(std::span<const float> v, int w, int h, double x0, double y0, const P
         for (int i = 0; i < w; ++i) {
             const double dx = x0 + i - p[2];
             const double q = p[4] * dx * dx + 2 * p[5] * dx * dy + p[6] * dy * dy;
-            const double r = row[i] - (p[0] + p[1] * std::exp(-0.5 * q));
+            const double g = std::exp(-0.5 * q);
+            if (e)
+                e[static_cast<std::size_t>(j) * static_cast<std::size_t>(w) + static_cast<std::size_t>(i)] =
+                    g;
+            const double r = row[i] - (p[0] + p[1] * g);
             sr += r * r;
         }
         s += sr;
@@ -34,13 +40,17 @@ bool positive_definite(const Params& p) {
 }  // namespace
 
 Gaussian2dFit fit_gaussian_2d(std::span<const float> v, int w, int h, double x0, double y0, double cx,
-                              double cy, double sx, double sy, double amplitude) {
+                              double cy, double sx, double sy, double amplitude, std::span<double> scratch) {
     Gaussian2dFit out;
     if (w < 3 || h < 3 || static_cast<std::size_t>(w) * static_cast<std::size_t>(h) > v.size()) return out;
     if (!(sx > 0 && sy > 0 && amplitude > 0 && std::isfinite(cx) && std::isfinite(cy))) return out;
     Params p;
     p << 0.0, amplitude, cx, cy, 1 / (sx * sx), 0.0, 1 / (sy * sy);
-    double cost = sse(v, w, h, x0, y0, p);
+    const std::size_t wh = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+    const bool cached = scratch.size() >= 2 * wh;
+    double* cur = cached ? scratch.data() : nullptr;           // factors at p
+    double* trial_e = cached ? scratch.data() + wh : nullptr;  // factors at the trial point
+    double cost = sse(v, w, h, x0, y0, p, cur);
     double lambda = 1e-3;
     bool converged = false;
     int it = 0;
@@ -52,8 +62,11 @@ Gaussian2dFit fit_gaussian_2d(std::span<const float> v, int w, int h, double x0,
             const float* row = v.data() + static_cast<std::size_t>(j) * static_cast<std::size_t>(w);
             for (int i = 0; i < w; ++i) {
                 const double dx = x0 + i - p[2];
-                const double q = p[4] * dx * dx + 2 * p[5] * dx * dy + p[6] * dy * dy;
-                const double e = std::exp(-0.5 * q), ae = p[1] * e;
+                const double e =
+                    cached ? cur[static_cast<std::size_t>(j) * static_cast<std::size_t>(w) +
+                                 static_cast<std::size_t>(i)]
+                           : std::exp(-0.5 * (p[4] * dx * dx + 2 * p[5] * dx * dy + p[6] * dy * dy));
+                const double ae = p[1] * e;
                 const double r = row[i] - (p[0] + ae);
                 const double J[7] = {1.0,
                                      e,
@@ -85,8 +98,9 @@ Gaussian2dFit fit_gaussian_2d(std::span<const float> v, int w, int h, double x0,
                 lambda *= 10;
                 continue;
             }
-            const double c = sse(v, w, h, x0, y0, trial);
+            const double c = sse(v, w, h, x0, y0, trial, trial_e);
             if (c < cost) {
+                std::swap(cur, trial_e);
                 const double rel = (cost - c) / std::max(cost, 1e-300);
                 const double move = std::fabs(step[2]) + std::fabs(step[3]) + std::fabs(step[4]) / p[4] +
                                     std::fabs(step[6]) / p[6];

@@ -18,9 +18,11 @@ struct Gaussian2dFit {
 };
 
 // values[j * w + i] is the pixel at (x0 + i, y0 + j). The start: centre and marginal sigmas (from
-// the projections' fits, correlation 0) and the amplitude; the pedestal starts at 0.
+// the projections' fits, correlation 0) and the amplitude; the pedestal starts at 0. `scratch`, when
+// it holds 2 w h doubles, keeps the Gaussian factors of the accepted point for the next Jacobian
+// (the same values; the fit allocates nothing either way).
 Gaussian2dFit fit_gaussian_2d(std::span<const float> values, int w, int h, double x0, double y0,
                               double center_x, double center_y, double sigma_x, double sigma_y,
-                              double amplitude);
+                              double amplitude, std::span<double> scratch = {});
 
 }  // namespace alignd::imaging

@@ -53,6 +53,7 @@ void agree(const std::string& json, const BeamStats& s) {
         CHECK(json_number(json, key) == Approx(value).epsilon(1e-8));
     }
     CHECK_THAT(json, Catch::Contains(std::string("\"valid\":") + (s.valid ? "true" : "false")));
+    CHECK_THAT(json, Catch::Contains(std::string("\"fit_2d\":") + (s.fit_2d ? "true" : "false")));
 }
 
 }  // namespace

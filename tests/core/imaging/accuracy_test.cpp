@@ -117,6 +117,59 @@ TEST_CASE("At SNR 10 the fitted sigma is within 5 % from 4 px up") {
     }
 }
 
+TEST_CASE("At SNR 10 the 2-D fit holds sigma within 5 % from 3 px up, round and elliptical") {
+    // The Cramer-Rao bound for sigma at SNR 10 is ~6.2 % / sigma[px] (docs/imaging.md): 2.1 % at
+    // 3 px, so 5 % is ~2.4 standard errors there; below (3.1 % at 2 px, 4.2 % at 1.5 px) no
+    // estimator holds 5 % on most frames.
+    const Case cases[] = {{3, 1, 0}, {3, 1.4, 0.3}, {3.5, 1, 0}, {3.5, 1.3, -0.7}};
+    for (const Case& c : cases) {
+        for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
+            const syn::FrameSpec f = frame_for(c, 10, seed);
+            const auto img = syn::quantize<std::uint16_t>(syn::render(f));
+            const BeamStats st = analyze(view(img.data(), f.width, f.height));
+            const syn::Truth t = syn::truth(f.spots[0]);
+            CAPTURE(c.sigma, c.ratio, seed, st.reasons(), rel(st.fit_sigma_x, t.sigma_x),
+                    rel(st.fit_sigma_y, t.sigma_y));
+            CHECK(st.fit_2d);
+            CHECK(std::fabs(rel(st.fit_sigma_x, t.sigma_x)) < 0.05);
+            CHECK(std::fabs(rel(st.fit_sigma_y, t.sigma_y)) < 0.05);
+            CHECK(std::fabs(st.fit_centroid_x - t.cx) < 0.25);
+            CHECK(std::fabs(st.fit_centroid_y - t.cy) < 0.25);
+        }
+    }
+}
+
+TEST_CASE("For small spots at SNR 10 the 2-D fit's sigma scatters less than the projections' fit") {
+    // Expected rms (docs/imaging.md, 100 seeds): 2-D 1.9 %, projections 2.7 % at 3 px; 3.1 % and
+    // 4.0 % at 2 px. Over 20 seeds (40 values) the rms is known to ~11 %, so 0.9 x is a safe margin.
+    AnalysisOptions proj_only;
+    proj_only.fit_2d_max_sigma = 0;
+    Analyzer two_d, projections(proj_only);
+    for (double sigma : {2.0, 3.0}) {
+        double ss2 = 0, ssp = 0;
+        int count = 0;
+        for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+            const syn::FrameSpec f = frame_for({sigma, 1, 0}, 10, 100 + seed);
+            const auto img = syn::quantize<std::uint16_t>(syn::render(f));
+            const BeamStats a = two_d.analyze(view(img.data(), f.width, f.height));
+            const BeamStats b = projections.analyze(view(img.data(), f.width, f.height));
+            const syn::Truth t = syn::truth(f.spots[0]);
+            REQUIRE(a.fit_2d);
+            REQUIRE(!b.fit_2d);
+            for (double e : {rel(a.fit_sigma_x, t.sigma_x), rel(a.fit_sigma_y, t.sigma_y)}) ss2 += e * e;
+            for (double e : {rel(b.fit_sigma_x, t.sigma_x), rel(b.fit_sigma_y, t.sigma_y)}) ssp += e * e;
+            count += 2;
+        }
+        const double rms2 = std::sqrt(ss2 / count), rmsp = std::sqrt(ssp / count);
+        CAPTURE(sigma, rms2, rmsp);
+        CHECK(rms2 < 0.9 * rmsp);
+    }
+    // A large spot keeps the projections' fit.
+    const syn::FrameSpec f = frame_for({10, 1, 0}, 10, 1);
+    const auto img = syn::quantize<std::uint16_t>(syn::render(f));
+    CHECK(!two_d.analyze(view(img.data(), f.width, f.height)).fit_2d);
+}
+
 TEST_CASE("A gradient background is removed by the border plane") {
     syn::FrameSpec f = frame_for({8, 1.25, 0.4}, 80, 7);
     f.gradient_x = 0.8;  // 150 counts across the frame, more than the noise many times over

@@ -47,6 +47,11 @@ TEST_CASE("set_option maps every documented key and rejects unknown keys and bad
         CAPTURE(key);
         CHECK(ok);
     }
+    set_option(o, "fit_2d_max_sigma", "0");
+    CHECK(o.fit_2d_max_sigma == 0);
+    AnalysisOptions big;
+    big.fit_2d_max_sigma = 80;
+    CHECK_THROWS_WITH(validate(big), Catch::Contains("fit_2d_max_sigma"));
     AnalysisOptions bad;
     bad.background_percentile = 70;
     CHECK_THROWS_WITH(validate(bad), Catch::Contains("background_percentile"));
@@ -100,5 +105,27 @@ TEST_CASE("An Analyzer allocates nothing per frame after the first frame") {
     for (const auto& fr : frames) flux += a.analyze(view(fr.data(), f.width, f.height)).flux;
     CHECK(g_allocations - before == 0);
     CHECK(flux > 0);
+}
+
+TEST_CASE("An Analyzer allocates nothing per frame after the first when small spots are fitted in 2-D") {
+    namespace syn = alignd::test::imaging;
+    syn::FrameSpec f;
+    f.width = 200;
+    f.height = 160;
+    f.hot_fraction = 0.001;
+    std::vector<std::vector<std::uint16_t>> frames;
+    // The first frame's spot is the smallest: later ones need larger 2-D windows.
+    for (double sigma : {1.5, 3.0, 5.5, 2.0}) {
+        f.spots = {syn::SpotSpec{100.3, 80.6, sigma, sigma, 0, 2000}};
+        f.seed = static_cast<std::uint64_t>(10 * sigma);
+        frames.push_back(syn::quantize<std::uint16_t>(syn::render(f)));
+    }
+    Analyzer a;
+    CHECK(a.analyze(view(frames[0].data(), f.width, f.height)).fit_2d);
+    const long before = g_allocations;
+    int fitted = 0;
+    for (const auto& fr : frames) fitted += a.analyze(view(fr.data(), f.width, f.height)).fit_2d;
+    CHECK(g_allocations - before == 0);
+    CHECK(fitted == 4);
 }
 #endif  // !__SANITIZE_ADDRESS__

@@ -22,13 +22,17 @@ namespace {
 
 // A camera-like frame: Gaussian beam (sigma 4 % of the width), background 100 counts with
 // photon-like noise, 0.1 % hot pixels at full scale (unless told otherwise).
+// With spot_sigma_px > 0 the beam is that small instead (sigma_x 1.2 x sigma_y = spot_sigma_px).
 template <class T>
-std::vector<T> beam_frame(int w, int h, double full_scale, std::uint64_t seed, double hot_fraction = 0.001) {
+std::vector<T> beam_frame(int w, int h, double full_scale, std::uint64_t seed, double hot_fraction = 0.001,
+                          double spot_sigma_px = 0) {
     std::mt19937_64 rng(seed);
     std::normal_distribution<double> normal(0, 1);
     std::uniform_real_distribution<double> u(0, 1);
     std::vector<T> img(static_cast<std::size_t>(w) * h);
-    const double sx = 0.04 * w, sy = 0.03 * w, cx = 0.52 * w, cy = 0.47 * h;
+    const double sx = spot_sigma_px > 0 ? 1.2 * spot_sigma_px : 0.04 * w;
+    const double sy = spot_sigma_px > 0 ? spot_sigma_px : 0.03 * w;
+    const double cx = 0.52 * w, cy = 0.47 * h;
     const double amp = 0.6 * full_scale - 100, bg = std::min(100.0, 0.1 * full_scale);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
@@ -57,13 +61,17 @@ double median_cpu_seconds(const std::function<void()>& fn, int repeats) {
     return t[t.size() / 2];
 }
 
+// spot_sigma_px > 0: a small spot (beam_frame); fit_2d_max_sigma >= 0 overrides the option (0: the
+// projections' fits only), so that a pair of cases shows what the 2-D fit costs.
 template <class T>
-void run_case(const char* name, int w, int h, int reps, bool reject = true, double hot_fraction = 0.001) {
+void run_case(const char* name, int w, int h, int reps, bool reject = true, double hot_fraction = 0.001,
+              double spot_sigma_px = 0, double fit_2d_max_sigma = -1) {
     const double full_scale = static_cast<double>(std::numeric_limits<T>::max());
-    const std::vector<T> img = beam_frame<T>(w, h, full_scale, 1, hot_fraction);
+    const std::vector<T> img = beam_frame<T>(w, h, full_scale, 1, hot_fraction, spot_sigma_px);
     const imaging::ImageView v = imaging::view(img.data(), w, h);
     imaging::AnalysisOptions options;
     options.reject_bad_pixels = reject;
+    if (fit_2d_max_sigma >= 0) options.fit_2d_max_sigma = fit_2d_max_sigma;
     imaging::Analyzer analyzer(options);
     imaging::BeamStats st = analyzer.analyze(v);  // warm-up: buffers sized here
     const double t_analyze = median_seconds([&] { st = analyzer.analyze(v); }, reps);
@@ -115,6 +123,8 @@ void run_case(const char* name, int w, int h, int reps, bool reject = true, doub
         .add("target_2048_ms", 20.0)
         .add("sigma_x", st.sigma_x)
         .add("fit_sigma_x", st.fit_sigma_x)
+        .add("fit_2d", st.fit_2d)
+        .add("spot_sigma_px", spot_sigma_px)
         .add("rejected_pixels", st.rejected_pixels)
         .add("valid", st.valid)
         .add("checksum_nonzero", sink != 0)
@@ -135,6 +145,10 @@ void bench_image(const Args& args) {
     run_case<std::uint16_t>("2048x2048_uint16_clean", 2048, 2048, reps, true, 0.0);
     run_case<std::uint16_t>("2048x2048_uint16_clean_no_rejection", 2048, 2048, reps, false, 0.0);
     run_case<std::uint16_t>("4096x4096_uint16", 4096, 4096, args.quick ? 2 : 5);
+    // A 3 px spot (sigma_x 3.6 px): refitted in 2-D by default; the second case without the 2-D
+    // fit, so the difference is its cost.
+    run_case<std::uint16_t>("1024x1024_uint16_spot_3px", 1024, 1024, reps, true, 0.001, 3.0);
+    run_case<std::uint16_t>("1024x1024_uint16_spot_3px_no_2d", 1024, 1024, reps, true, 0.001, 3.0, 0.0);
 }
 
 }  // namespace alignd::bench

@@ -247,13 +247,14 @@ struct Lanes {
     static constexpr int count = 32 / sizeof(T);
 };
 
-template <class T>
-[[gnu::always_inline]] inline float pass_body(const T* __restrict up, const T* __restrict cur,
-                                              const T* __restrict down, int n, bool reject, T kr, T bmax,
-                                              int shift, T* __restrict mid, int* blocks, int* block_count,
-                                              float row_bg, float gx, const float* __restrict ramp,
-                                              bool write_out, float* __restrict out, unsigned sat_from,
-                                              long* saturated) {
+// The body for one combination of the row's switches (compile-time, so the block loop carries no
+// tests of them and keeps its registers); pass_body picks it.
+template <class T, bool reject, bool write_out, bool sat_lanes>
+[[gnu::always_inline]] inline float pass_impl(const T* __restrict up, const T* __restrict cur,
+                                              const T* __restrict down, int n, T kr, T bmax, int shift,
+                                              T* __restrict mid, int* blocks, int* block_count, float row_bg,
+                                              float gx, const float* __restrict ramp, float* __restrict out,
+                                              unsigned sat_from, long* saturated) {
     using V = typename Lanes<T>::type;
     constexpr int L = Lanes<T>::count;
     typedef float F __attribute__((vector_size(32)));
@@ -299,8 +300,6 @@ template <class T>
     // Saturation counted in the blocks' lanes (v >= from: max(v, from) == v), each lane counting
     // at most one pixel per block, so a lane cannot wrap when the row has fewer than max(T) blocks
     // (otherwise the separate count below runs).
-    const bool sat_lanes = saturated && sat_from <= std::numeric_limits<T>::max() &&
-                           n / L < static_cast<int>(std::numeric_limits<T>::max());
     V sat_from_v = zero, sat_count = zero;
     if (sat_lanes)
         for (int i = 0; i < L; ++i) sat_from_v[i] = static_cast<T>(sat_from);
@@ -439,6 +438,28 @@ template <class T>
     }
     return row_max;
 #undef ALIGND_LOAD
+}
+
+template <class T>
+[[gnu::always_inline]] inline float pass_body(const T* __restrict up, const T* __restrict cur,
+                                              const T* __restrict down, int n, bool reject, T kr, T bmax,
+                                              int shift, T* __restrict mid, int* blocks, int* block_count,
+                                              float row_bg, float gx, const float* __restrict ramp,
+                                              bool write_out, float* __restrict out, unsigned sat_from,
+                                              long* saturated) {
+    // Saturation counted in the blocks' lanes when a lane cannot wrap (fewer than max(T) blocks).
+    const bool sat_lanes = saturated && sat_from <= std::numeric_limits<T>::max() &&
+                           n / Lanes<T>::count < static_cast<int>(std::numeric_limits<T>::max());
+#define ALIGND_PASS(r, w, s)                                                                             \
+    pass_impl<T, r, w, s>(up, cur, down, n, kr, bmax, shift, mid, blocks, block_count, row_bg, gx, ramp, \
+                          out, sat_from, saturated)
+    if (reject) {
+        if (write_out) return sat_lanes ? ALIGND_PASS(true, true, true) : ALIGND_PASS(true, true, false);
+        return sat_lanes ? ALIGND_PASS(true, false, true) : ALIGND_PASS(true, false, false);
+    }
+    if (write_out) return sat_lanes ? ALIGND_PASS(false, true, true) : ALIGND_PASS(false, true, false);
+    return sat_lanes ? ALIGND_PASS(false, false, true) : ALIGND_PASS(false, false, false);
+#undef ALIGND_PASS
 }
 
 // The first index in [0, n) with p[x] > t, n if none; the last one, -1 if none. The largest of 32

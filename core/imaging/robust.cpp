@@ -28,22 +28,42 @@ inline float float_of(std::uint32_t k) {
 // counting passes, no reordering, no branch on the data (std::nth_element's partitioning
 // mispredicts about every other comparison on noise). The value equals nth_element's s[k]
 // for NaN-free samples (the k-th order statistic is one value; -0 and +0 compare equal anyway).
+// Camera samples crowd into a few bins, so consecutive increments of one counter wait for each
+// other (store to load); four interleaved histograms, summed per bin, break that chain. The
+// counts, and so the value, are the same.
 float select_kth(std::span<const float> s, std::size_t k) {
     constexpr int kShift[3] = {21, 10, 0};
     constexpr int kBits[3] = {11, 11, 10};
-    std::array<std::uint32_t, 2048> hist;
+    std::array<std::uint32_t, 4 * 2048> hist;
     std::uint32_t prefix = 0, mask = 0;
+    const std::size_t n = s.size();
     for (int pass = 0; pass < 3; ++pass) {
         const std::uint32_t bins = 1u << kBits[pass], digit = bins - 1;
-        std::fill(hist.begin(), hist.begin() + bins, 0u);
-        for (const float v : s) {
-            const std::uint32_t kv = key_of(v);
-            if ((kv & mask) == prefix) ++hist[(kv >> kShift[pass]) & digit];
+        const int shift = kShift[pass];
+        std::fill(hist.begin(), hist.begin() + 4 * bins, 0u);
+        std::uint32_t* h0 = hist.data();
+        std::uint32_t *h1 = h0 + bins, *h2 = h1 + bins, *h3 = h2 + bins;
+        std::size_t i = 0;
+        for (; i + 4 <= n; i += 4) {
+            const std::uint32_t a = key_of(s[i]), b = key_of(s[i + 1]), c = key_of(s[i + 2]),
+                                d = key_of(s[i + 3]);
+            h0[(a >> shift) & digit] += (a & mask) == prefix;
+            h1[(b >> shift) & digit] += (b & mask) == prefix;
+            h2[(c >> shift) & digit] += (c & mask) == prefix;
+            h3[(d >> shift) & digit] += (d & mask) == prefix;
+        }
+        for (; i < n; ++i) {
+            const std::uint32_t a = key_of(s[i]);
+            h0[(a >> shift) & digit] += (a & mask) == prefix;
         }
         std::uint32_t b = 0;
-        while (k >= hist[b]) k -= hist[b++];
-        prefix |= b << kShift[pass];
-        mask |= digit << kShift[pass];
+        for (;; ++b) {
+            const std::uint32_t count = h0[b] + h1[b] + h2[b] + h3[b];
+            if (k < count) break;
+            k -= count;
+        }
+        prefix |= b << shift;
+        mask |= digit << shift;
     }
     return float_of(prefix);
 }

@@ -283,10 +283,9 @@ template <class T, bool reject, bool write_out, bool sat_lanes>
         mid[0] = mid[1];
         mid[n + 1] = mid[n];
     }
-    V k, top, B, one, zero;
+    V k, B, one, zero;
     for (int i = 0; i < L; ++i) {
         k[i] = kr;
-        top[i] = std::numeric_limits<T>::max();
         B[i] = bmax;
         one[i] = 1;
         zero[i] = 0;
@@ -305,14 +304,12 @@ template <class T, bool reject, bool write_out, bool sat_lanes>
         for (int i = 0; i < L; ++i) sat_from_v[i] = static_cast<T>(sat_from);
     int count = 0;
     x = 0;
-    using M = decltype(V{} > V{});
-    const M none{};
     // One block at xb: its out values and maxima (float b##j, integer bi##j), and its candidate
     // lanes f##j (none when not rejecting).
 #define ALIGND_BLOCK(j, xb)                                                      \
     F b##j = fmax;                                                               \
     V bi##j = zero;                                                              \
-    M f##j = none;                                                               \
+    V f##j = zero;                                                               \
     if (write_out) {                                                             \
         for (int c = 0; c < L; c += 8) {                                         \
             R raw;                                                               \
@@ -334,9 +331,11 @@ template <class T, bool reject, bool write_out, bool sat_lanes>
             ALIGND_LOAD(m2, mid + (xb) + 2);                                     \
             const V lo01 = m0 < m1 ? m0 : m1, hi01 = m0 < m1 ? m1 : m0;          \
             const V lo = lo01 < m2 ? lo01 : m2, hi = hi01 < m2 ? m2 : hi01;      \
-            const V lk = lo + k, vk = v + k;                                     \
-            const V lks = lk < lo ? top : lk, vks = vk < v ? top : vk;           \
-            f##j = (v > lks) | (hi > vks);                                       \
+            /* up > k iff v > sat(lo + k), down > k iff hi > sat(v + k)  */      \
+            /* (saturating differences max(a, b) - b): nonzero lanes flag */     \
+            const V up = (v > lo ? v : lo) - lo, dn = (hi > v ? hi : v) - v;     \
+            const V ud = up > dn ? up : dn;                                      \
+            f##j = (ud > k ? ud : k) - k;                                        \
         }                                                                        \
     }
     // The contrast terms, only where the kr test flagged (their thresholds are >= k, so the refined
@@ -353,11 +352,10 @@ template <class T, bool reject, bool write_out, bool sat_lanes>
         const V lh = level >> sh, ld = level >> (sh + 1);                           \
         const V lh1 = lh > one ? lh - one : zero, ld1 = ld > one ? ld - one : zero; \
         const V th = lh1 > k ? lh1 : k, td = ld1 > k ? ld1 : k;                     \
-        const V lk = lo + th, vk = v + td;                                          \
-        const V lks = lk < lo ? top : lk, vks = vk < v ? top : vk;                  \
-        f##j = (v > lks) | (hi > vks);                                              \
+        const V up = (v > lo ? v : lo) - lo, dn = (hi > v ? hi : v) - v;            \
+        f##j = ((up > th ? up : th) - th) | ((dn > td ? dn : td) - td);             \
     }
-    auto any = [](const M& f) {
+    auto any = [](const V& f) {
         std::uint64_t word[4];
         static_assert(sizeof f == sizeof word);
         std::memcpy(word, &f, sizeof word);

@@ -108,7 +108,11 @@ double clipped_mean(std::span<const float> s, double center, double sigma, doubl
             }
         }
         if (count == 0) break;
-        center = sum / static_cast<double>(count);
+        const double next = sum / static_cast<double>(count);
+        // The iteration is a function of the centre alone: a fixed point stays one. Integer camera
+        // samples reach it early (the clip bounds move without crossing a sample value).
+        if (next == center) break;
+        center = next;
     }
     return center;
 }

@@ -61,3 +61,43 @@ TEST_CASE("quantile equals the nth_element order statistic on ties, negatives, z
         }
     }
 }
+
+TEST_CASE("clipped_mean's early stop at a fixed point gives the full iterations' result bit for bit") {
+    // The definition: `iterations` sequential clip-and-average passes, no early stop.
+    auto reference = [](const std::vector<float>& s, double center, double sigma, int iterations) {
+        for (int it = 0; it < iterations; ++it) {
+            const double lo = center - 3 * sigma, hi = center + 3 * sigma;
+            double sum = 0;
+            std::size_t count = 0;
+            for (float v : s) {
+                if (v >= lo && v <= hi) {
+                    sum += v;
+                    ++count;
+                }
+            }
+            if (count == 0) break;
+            center = sum / static_cast<double>(count);
+        }
+        return center;
+    };
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> normal(0, 1);
+    for (std::size_t n : {7u, 500u, 20000u}) {
+        std::vector<float> ints(n), shifted(n), fine(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            const double v = std::round(100 + 10 * normal(rng));
+            ints[i] = static_cast<float>(v);
+            shifted[i] = static_cast<float>(v) - 100.37f;
+            fine[i] = static_cast<float>(normal(rng));
+        }
+        for (const auto* s : {&ints, &shifted, &fine}) {
+            for (int iterations : {1, 3, 10}) {
+                for (double start : {0.0, 0.3, 100.0}) {
+                    CAPTURE(n, iterations, start);
+                    CHECK(alignd::imaging::robust::clipped_mean(*s, start, 10.0, 3, iterations) ==
+                          reference(*s, start, 10.0, iterations));
+                }
+            }
+        }
+    }
+}

@@ -990,17 +990,22 @@ double Analyzer::Impl::outside_pedestal(const Rect& win, double noise) {
             // Only the sampled pixels, by work_row's expression (a patch where there is one).
             const float row_bg = static_cast<float>(plane.at(0, y));
             const float gx = static_cast<float>(plane.gx);
-            const Patch* pb = patches.data() + patch_begin[y];
+            const Patch* q = patches.data() + patch_begin[y];
             const Patch* pe = patches.data() + patch_begin[y + 1];
-            for (int x = step / 2; x < n; x += step) {
-                if (in_rows && x >= win.x0 && x < win.x1) continue;
-                float v = frame->type == PixelType::u16 ? static_cast<float>(raw_row<std::uint16_t>(y)[x])
-                                                        : static_cast<float>(raw_row<std::uint8_t>(y)[x]);
-                v = v - (row_bg + gx * ramp[x]);
-                for (const Patch* q = pb; q < pe; ++q)
-                    if (q->x == x) v = q->value;
-                samples.push_back(v);
-            }
+            // A row's patches are in column order and the samples go left to right.
+            auto sample_row = [&]<class T>(const T* raw) {
+                for (int x = step / 2; x < n; x += step) {
+                    if (in_rows && x >= win.x0 && x < win.x1) continue;
+                    float v = static_cast<float>(raw[x]) - (row_bg + gx * ramp[x]);
+                    while (q < pe && q->x < x) ++q;
+                    if (q < pe && q->x == x) v = q->value;
+                    samples.push_back(v);
+                }
+            };
+            if (frame->type == PixelType::u16)
+                sample_row(raw_row<std::uint16_t>(y));
+            else
+                sample_row(raw_row<std::uint8_t>(y));
             continue;
         }
         const float* row = work_row(y, 0, n);

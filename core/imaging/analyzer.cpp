@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/imaging/gaussian2d_fit.h"
 #include "core/imaging/profile_fit.h"
 #include "core/imaging/robust.h"
 #include "core/imaging/row_sums.h"
@@ -246,13 +247,14 @@ struct Lanes {
     static constexpr int count = 32 / sizeof(T);
 };
 
-template <class T>
-[[gnu::always_inline]] inline float pass_body(const T* __restrict up, const T* __restrict cur,
-                                              const T* __restrict down, int n, bool reject, T kr, T bmax,
-                                              int shift, T* __restrict mid, int* blocks, int* block_count,
-                                              float row_bg, float gx, const float* __restrict ramp,
-                                              bool write_out, float* __restrict out, unsigned sat_from,
-                                              long* saturated) {
+// The body for one combination of the row's switches (compile-time, so the block loop carries no
+// tests of them and keeps its registers); pass_body picks it.
+template <class T, bool reject, bool write_out, bool sat_lanes>
+[[gnu::always_inline]] inline float pass_impl(const T* __restrict up, const T* __restrict cur,
+                                              const T* __restrict down, int n, T kr, T bmax, int shift,
+                                              T* __restrict mid, int* blocks, int* block_count, float row_bg,
+                                              float gx, const float* __restrict ramp, float* __restrict out,
+                                              unsigned sat_from, long* saturated) {
     using V = typename Lanes<T>::type;
     constexpr int L = Lanes<T>::count;
     typedef float F __attribute__((vector_size(32)));
@@ -281,10 +283,9 @@ template <class T>
         mid[0] = mid[1];
         mid[n + 1] = mid[n];
     }
-    V k, top, B, one, zero;
+    V k, B, one, zero;
     for (int i = 0; i < L; ++i) {
         k[i] = kr;
-        top[i] = std::numeric_limits<T>::max();
         B[i] = bmax;
         one[i] = 1;
         zero[i] = 0;
@@ -295,40 +296,47 @@ template <class T>
     for (int i = 0; i < 8; ++i) fmax[i] = kLow;
     V imax = zero;
     bool seen = false;  // an unflagged block went into imax
+    // Saturation counted in the blocks' lanes (v >= from: max(v, from) == v), each lane counting
+    // at most one pixel per block, so a lane cannot wrap when the row has fewer than max(T) blocks
+    // (otherwise the separate count below runs).
+    V sat_from_v = zero, sat_count = zero;
+    if (sat_lanes)
+        for (int i = 0; i < L; ++i) sat_from_v[i] = static_cast<T>(sat_from);
     int count = 0;
     x = 0;
-    using M = decltype(V{} > V{});
-    const M none{};
     // One block at xb: its out values and maxima (float b##j, integer bi##j), and its candidate
     // lanes f##j (none when not rejecting).
-#define ALIGND_BLOCK(j, xb)                                                    \
-    F b##j = fmax;                                                             \
-    V bi##j = zero;                                                            \
-    M f##j = none;                                                             \
-    if (write_out) {                                                           \
-        for (int c = 0; c < L; c += 8) {                                       \
-            R raw;                                                             \
-            F r;                                                               \
-            std::memcpy(&raw, cur + (xb) + c, sizeof raw);                     \
-            std::memcpy(&r, ramp + (xb) + c, sizeof r);                        \
-            const F val = __builtin_convertvector(raw, F) - (row_bg + gx * r); \
-            std::memcpy(out + (xb) + c, &val, sizeof val);                     \
-            b##j = b##j < val ? val : b##j;                                    \
-        }                                                                      \
-    }                                                                          \
-    {                                                                          \
-        ALIGND_LOAD(v, cur + (xb));                                            \
-        bi##j = v;                                                             \
-        if (reject) {                                                          \
-            ALIGND_LOAD(m0, mid + (xb));                                       \
-            ALIGND_LOAD(m1, mid + (xb) + 1);                                   \
-            ALIGND_LOAD(m2, mid + (xb) + 2);                                   \
-            const V lo01 = m0 < m1 ? m0 : m1, hi01 = m0 < m1 ? m1 : m0;        \
-            const V lo = lo01 < m2 ? lo01 : m2, hi = hi01 < m2 ? m2 : hi01;    \
-            const V lk = lo + k, vk = v + k;                                   \
-            const V lks = lk < lo ? top : lk, vks = vk < v ? top : vk;         \
-            f##j = (v > lks) | (hi > vks);                                     \
-        }                                                                      \
+#define ALIGND_BLOCK(j, xb)                                                      \
+    F b##j = fmax;                                                               \
+    V bi##j = zero;                                                              \
+    V f##j = zero;                                                               \
+    if (write_out) {                                                             \
+        for (int c = 0; c < L; c += 8) {                                         \
+            R raw;                                                               \
+            F r;                                                                 \
+            std::memcpy(&raw, cur + (xb) + c, sizeof raw);                       \
+            std::memcpy(&r, ramp + (xb) + c, sizeof r);                          \
+            const F val = __builtin_convertvector(raw, F) - (row_bg + gx * r);   \
+            std::memcpy(out + (xb) + c, &val, sizeof val);                       \
+            b##j = b##j < val ? val : b##j;                                      \
+        }                                                                        \
+    }                                                                            \
+    {                                                                            \
+        ALIGND_LOAD(v, cur + (xb));                                              \
+        bi##j = v;                                                               \
+        if (sat_lanes) sat_count -= (V)((v > sat_from_v ? v : sat_from_v) == v); \
+        if (reject) {                                                            \
+            ALIGND_LOAD(m0, mid + (xb));                                         \
+            ALIGND_LOAD(m1, mid + (xb) + 1);                                     \
+            ALIGND_LOAD(m2, mid + (xb) + 2);                                     \
+            const V lo01 = m0 < m1 ? m0 : m1, hi01 = m0 < m1 ? m1 : m0;          \
+            const V lo = lo01 < m2 ? lo01 : m2, hi = hi01 < m2 ? m2 : hi01;      \
+            /* up > k iff v > sat(lo + k), down > k iff hi > sat(v + k)  */      \
+            /* (saturating differences max(a, b) - b): nonzero lanes flag */     \
+            const V up = (v > lo ? v : lo) - lo, dn = (hi > v ? hi : v) - v;     \
+            const V ud = up > dn ? up : dn;                                      \
+            f##j = (ud > k ? ud : k) - k;                                        \
+        }                                                                        \
     }
     // The contrast terms, only where the kr test flagged (their thresholds are >= k, so the refined
     // lanes are a subset): the exact flags of the bound above, off the common path.
@@ -344,11 +352,10 @@ template <class T>
         const V lh = level >> sh, ld = level >> (sh + 1);                           \
         const V lh1 = lh > one ? lh - one : zero, ld1 = ld > one ? ld - one : zero; \
         const V th = lh1 > k ? lh1 : k, td = ld1 > k ? ld1 : k;                     \
-        const V lk = lo + th, vk = v + td;                                          \
-        const V lks = lk < lo ? top : lk, vks = vk < v ? top : vk;                  \
-        f##j = (v > lks) | (hi > vks);                                              \
+        const V up = (v > lo ? v : lo) - lo, dn = (hi > v ? hi : v) - v;            \
+        f##j = ((up > th ? up : th) - th) | ((dn > td ? dn : td) - td);             \
     }
-    auto any = [](const M& f) {
+    auto any = [](const V& f) {
         std::uint64_t word[4];
         static_assert(sizeof f == sizeof word);
         std::memcpy(word, &f, sizeof word);
@@ -415,7 +422,13 @@ template <class T>
     else
         row_max = std::max(row_max, tail_max);
     *block_count = count;
-    if (saturated && sat_from <= std::numeric_limits<T>::max()) {
+    if (sat_lanes) {
+        long sat = 0;
+        for (int i = 0; i < L; ++i) sat += static_cast<long>(sat_count[i]);
+        const T from = static_cast<T>(sat_from);
+        for (int t = x; t < n; ++t) sat += cur[t] >= from;
+        *saturated += sat;
+    } else if (saturated && sat_from <= std::numeric_limits<T>::max()) {
         const T from = static_cast<T>(sat_from);
         int sat = 0;
         for (int i = 0; i < n; ++i) sat += cur[i] >= from;
@@ -423,6 +436,53 @@ template <class T>
     }
     return row_max;
 #undef ALIGND_LOAD
+}
+
+template <class T>
+[[gnu::always_inline]] inline float pass_body(const T* __restrict up, const T* __restrict cur,
+                                              const T* __restrict down, int n, bool reject, T kr, T bmax,
+                                              int shift, T* __restrict mid, int* blocks, int* block_count,
+                                              float row_bg, float gx, const float* __restrict ramp,
+                                              bool write_out, float* __restrict out, unsigned sat_from,
+                                              long* saturated) {
+    // Saturation counted in the blocks' lanes when a lane cannot wrap (fewer than max(T) blocks).
+    const bool sat_lanes = saturated && sat_from <= std::numeric_limits<T>::max() &&
+                           n / Lanes<T>::count < static_cast<int>(std::numeric_limits<T>::max());
+#define ALIGND_PASS(r, w, s)                                                                             \
+    pass_impl<T, r, w, s>(up, cur, down, n, kr, bmax, shift, mid, blocks, block_count, row_bg, gx, ramp, \
+                          out, sat_from, saturated)
+    if (reject) {
+        if (write_out) return sat_lanes ? ALIGND_PASS(true, true, true) : ALIGND_PASS(true, true, false);
+        return sat_lanes ? ALIGND_PASS(true, false, true) : ALIGND_PASS(true, false, false);
+    }
+    if (write_out) return sat_lanes ? ALIGND_PASS(false, true, true) : ALIGND_PASS(false, true, false);
+    return sat_lanes ? ALIGND_PASS(false, false, true) : ALIGND_PASS(false, false, false);
+#undef ALIGND_PASS
+}
+
+// The first index in [0, n) with p[x] > t, n if none; the last one, -1 if none. The largest of 32
+// values per test (a reduction the compiler vectorizes) while none qualifies.
+template <class T>
+int first_above(const T* p, int n, T t) {
+    int x = 0;
+    for (; x + 32 <= n; x += 32) {
+        T top = 0;
+        for (int i = 0; i < 32; ++i) top = std::max(top, p[x + i]);
+        if (top > t) break;
+    }
+    while (x < n && !(p[x] > t)) ++x;
+    return x;
+}
+template <class T>
+int last_above(const T* p, int n, T t) {
+    int x = n;  // p[x..n) holds none
+    for (; x >= 32; x -= 32) {
+        T top = 0;
+        for (int i = 0; i < 32; ++i) top = std::max(top, p[x - 32 + i]);
+        if (top > t) break;
+    }
+    while (x > 0 && !(p[x - 1] > t)) --x;
+    return x - 1;
 }
 
 // A row of the working frame recomputed from the raw row: the same float expression as the pass
@@ -642,8 +702,22 @@ struct Analyzer::Impl {
     std::vector<float> ramp;                  // x = 0..n-1
     std::vector<float> samples, tmp, bx, by;  // background and residual samples
     std::vector<float> xs, xs2;               // window column coordinates and their squares
+    // Row sums of the window moments kept within a frame, for a few column ranges: the ISO
+    // iteration's windows mostly differ in a few rows, and the pass after the pedestal repeats the
+    // last window (the pedestal is removed from the totals, not the rows). A row's sums depend only
+    // on the frame, the row and the columns, so a kept one is the one recomputing would give.
+    struct RowSumsCache {
+        int x0 = -1, x1 = -1;
+        unsigned frame = 0, last_use = 0;
+        std::vector<RowSums> sums;
+        std::vector<unsigned> stamp;  // == frame where sums[y] is valid
+    };
+    std::array<RowSumsCache, 4> row_cache;
+    unsigned frame_serial = 0, cache_clock = 0;
     std::vector<double> proj_x, proj_y;
-    std::vector<float> col_buf;  // column sums of the window (a vector: keeps its capacity)
+    std::vector<float> fit2d_values;    // the 2-D fit's window, row by row
+    std::vector<double> fit2d_scratch;  // its Gaussian factors (two per pixel)
+    std::vector<float> col_buf;         // column sums of the window (a vector: keeps its capacity)
     SpotFinder spot_finder;
 
     // Per-frame state.
@@ -824,10 +898,30 @@ Moments Analyzer::Impl::window_moments(const Rect& r, float threshold) {
         xs2[i] = xs[i] * xs[i];
     }
     Eigen::Map<const Eigen::ArrayXf> X(xs.data(), w), X2(xs2.data(), w);
+    RowSumsCache* cache = nullptr;
+    if (!opt.threshold_moments) {
+        for (RowSumsCache& c : row_cache)
+            if (c.frame == frame_serial && c.x0 == r.x0 && c.x1 == r.x1) cache = &c;
+        if (!cache) {
+            cache = &row_cache[0];
+            for (RowSumsCache& c : row_cache)
+                if (c.frame != frame_serial || c.last_use < cache->last_use) cache = &c;
+            cache->x0 = r.x0;
+            cache->x1 = r.x1;
+            std::fill(cache->stamp.begin(), cache->stamp.end(), 0u);
+            cache->frame = frame_serial;
+        }
+        cache->last_use = ++cache_clock;
+    }
     double S0 = 0, Sx = 0, Sxx = 0, Sy = 0, Syy = 0, Sxy = 0;
     for (int y = r.y0; y < r.y1; ++y) {
         double s0, s1, s2;
-        if (lazy && !opt.threshold_moments) {
+        if (cache && cache->stamp[static_cast<std::size_t>(y)] == frame_serial) {
+            const RowSums& rs = cache->sums[static_cast<std::size_t>(y)];
+            s0 = rs.s0;
+            s1 = rs.s1;
+            s2 = rs.s2;
+        } else if (lazy && !opt.threshold_moments) {
             const RowSums rs = lazy_row_moments(y, r.x0, w);
             s0 = rs.s0;
             s1 = rs.s1;
@@ -844,6 +938,10 @@ Moments Analyzer::Impl::window_moments(const Rect& r, float threshold) {
             s0 = rs.s0;
             s1 = rs.s1;
             s2 = rs.s2;
+        }
+        if (cache) {
+            cache->sums[static_cast<std::size_t>(y)] = RowSums{s0, s1, s2};
+            cache->stamp[static_cast<std::size_t>(y)] = frame_serial;
         }
         const double yd = y - y_ref;
         S0 += s0;
@@ -892,17 +990,22 @@ double Analyzer::Impl::outside_pedestal(const Rect& win, double noise) {
             // Only the sampled pixels, by work_row's expression (a patch where there is one).
             const float row_bg = static_cast<float>(plane.at(0, y));
             const float gx = static_cast<float>(plane.gx);
-            const Patch* pb = patches.data() + patch_begin[y];
+            const Patch* q = patches.data() + patch_begin[y];
             const Patch* pe = patches.data() + patch_begin[y + 1];
-            for (int x = step / 2; x < n; x += step) {
-                if (in_rows && x >= win.x0 && x < win.x1) continue;
-                float v = frame->type == PixelType::u16 ? static_cast<float>(raw_row<std::uint16_t>(y)[x])
-                                                        : static_cast<float>(raw_row<std::uint8_t>(y)[x]);
-                v = v - (row_bg + gx * ramp[x]);
-                for (const Patch* q = pb; q < pe; ++q)
-                    if (q->x == x) v = q->value;
-                samples.push_back(v);
-            }
+            // A row's patches are in column order and the samples go left to right.
+            auto sample_row = [&]<class T>(const T* raw) {
+                for (int x = step / 2; x < n; x += step) {
+                    if (in_rows && x >= win.x0 && x < win.x1) continue;
+                    float v = static_cast<float>(raw[x]) - (row_bg + gx * ramp[x]);
+                    while (q < pe && q->x < x) ++q;
+                    if (q < pe && q->x == x) v = q->value;
+                    samples.push_back(v);
+                }
+            };
+            if (frame->type == PixelType::u16)
+                sample_row(raw_row<std::uint16_t>(y));
+            else
+                sample_row(raw_row<std::uint8_t>(y));
             continue;
         }
         const float* row = work_row(y, 0, n);
@@ -1083,6 +1186,12 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
     for (auto* v : {&xs, &xs2, &col_buf}) v->reserve(static_cast<std::size_t>(n));
     proj_x.reserve(static_cast<std::size_t>(n));
     proj_y.reserve(static_cast<std::size_t>(m));
+    {
+        // The 2-D fit's window (+-4 sigma, window_around) is at most this large.
+        const std::size_t side = static_cast<std::size_t>(std::ceil(8 * opt.fit_2d_max_sigma)) + 4;
+        fit2d_values.reserve(std::min(side * side, npix));
+        fit2d_scratch.reserve(2 * std::min(side * side, npix));
+    }
     col_mid.resize(static_cast<std::size_t>(n) + 2);
     flag_blocks.resize(static_cast<std::size_t>(n) / 8 + 1);
     if (ramp.size() != static_cast<std::size_t>(n)) {
@@ -1092,7 +1201,17 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
     const bool threshold_known = opt.threshold != ThresholdMethod::peak_fraction;
     float threshold = opt.threshold == ThresholdMethod::noise ? static_cast<float>(opt.threshold_k * noise)
                                                               : -std::numeric_limits<float>::infinity();
-    spot_finder.begin();
+    spot_finder.begin(n);
+    ++frame_serial;  // no row sums of an earlier frame are kept (0 is never a frame's serial)
+    if (frame_serial == 0) {
+        for (RowSumsCache& c : row_cache) c.frame = 0;
+        frame_serial = 1;
+    }
+    // Every slot sized now: a slot first used on a later frame must not allocate.
+    for (RowSumsCache& c : row_cache) {
+        c.sums.resize(static_cast<std::size_t>(m));
+        c.stamp.resize(static_cast<std::size_t>(m));
+    }
     auto load_ring = [&](int y) {
         float* r = ring[y % 3].data();
         load(y, r + 1, check_sat ? sat_ring[y % 3].data() : nullptr, 0, n);
@@ -1105,12 +1224,16 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
     float peak = -std::numeric_limits<float>::infinity();
     int peak_row = 0;
     long rejected = 0, saturated = 0;
-    auto finish_row = [&](int y, float row_max, const float* out) {
+    auto finish_row_range = [&](int y, float row_max, const float* out, int x0, int count) {
         if (row_max > peak) {
             peak = row_max;
             peak_row = y;
         }
-        if (threshold_known && row_max > threshold) spot_finder.add_row(y, out, n, threshold);
+        if (threshold_known && row_max > threshold && count > 0)
+            spot_finder.add_row(y, out, count, threshold, x0);
+    };
+    auto finish_row = [&](int y, float row_max, const float* out) {
+        finish_row_range(y, row_max, out, 0, n);
     };
     // The integer pass (lazy: see work_row), with the same float results as the general one. A NaN
     // kr flags nothing in the float bound, so rejection is then skipped here too.
@@ -1136,9 +1259,6 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
                 ++shift;
             if (std::ldexp(1.0f, -shift) > contrast) shift = -1;
         }
-        // Float copies of a flagged block's three rows, columns x0 - 1 .. x1 (edges replicated), in
-        // the ring layout the float bound and replace_outliers read (index i = column x0 - 1 + i).
-        float lu[span + 2], lc[span + 2], ld[span + 2], lmid[span + 2], lout[span];
         for (int y = 0; y < m; ++y) {
             const T* up = raw_row<T>(y > 0 ? y - 1 : 0);
             const T* cur = raw_row<T>(y);
@@ -1165,38 +1285,96 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
             float row_max = K.pass(up, cur, down, n, reject_int, kr_int, bmax, row_contrast ? shift : -1,
                                    mid.data(), int_blocks.data(), &blocks, row_bg, gx, ramp.data(), write_out,
                                    out, sat_from, check_sat ? &saturated : nullptr);
+            // A flagged block: its pixels that pass the integer pre-filter (the kernel's test, kr and
+            // contrast terms, scalar) go one by one through the float bound and the exact test of
+            // replace_outliers on their own 3x3 neighbourhood in float (columns clamped at the ROI
+            // edge, as the ring's replicated edges); by the pre-filter's proof no other pixel of the
+            // block can pass the float bound, so the replaced set and values are those of the float
+            // path. Patches stay in column order.
+            const int kth = static_cast<int>(kr_int);
+            const int sh = row_contrast ? shift : -1;
+            const int B = static_cast<int>(bmax);
+            const T* __restrict md = mid.data();
             for (int i = 0; i < blocks; ++i) {
-                const int x0 = int_blocks[i], x1 = std::min(n, x0 + span), w = x1 - x0;
-                if (x0 >= 1 && x1 + 1 <= n && w == span) {
-                    // Interior block: a fixed-length conversion the compiler vectorizes.
-                    for (int c = 0; c < span + 2; ++c) {
-                        lu[c] = static_cast<float>(up[x0 - 1 + c]);
-                        lc[c] = static_cast<float>(cur[x0 - 1 + c]);
-                        ld[c] = static_cast<float>(down[x0 - 1 + c]);
+                const int x0 = int_blocks[i], x1 = std::min(n, x0 + span);
+                const std::size_t first_patch = patches.size();
+                // Branch-free (the compiler vectorizes it): noise makes these tests unpredictable.
+                std::uint8_t pass[span];
+                for (int c = 0; c < x1 - x0; ++c) {
+                    const int x = x0 + c;
+                    const int a = md[x], b = md[x + 1], d = md[x + 2];
+                    const int l2 = a < b ? a : b, h2 = a < b ? b : a;
+                    const int lo = l2 < d ? l2 : d, hi = h2 < d ? d : h2;
+                    const int v = cur[x];
+                    int th = kth, td = kth;
+                    if (sh >= 0) {
+                        const int lvl = lo > B ? lo - B : 0;
+                        const int lh = (lvl >> sh) - 1, ld = (lvl >> (sh + 1)) - 1;
+                        th = lh > kth ? lh : kth;
+                        td = ld > kth ? ld : kth;
                     }
-                } else {
-                    for (int c = 0; c < w + 2; ++c) {
-                        const int xx = std::clamp(x0 - 1 + c, 0, n - 1);
-                        lu[c] = static_cast<float>(up[xx]);
-                        lc[c] = static_cast<float>(cur[xx]);
-                        ld[c] = static_cast<float>(down[xx]);
-                    }
+                    pass[c] = static_cast<std::uint8_t>((v > lo + th) | (hi > v + td));
                 }
-                column_median(lu, lc, ld, w + 2, lmid);
-                if (!write_out)
-                    for (int x = x0; x < x1; ++x) out[x] = lc[x - x0 + 1] - (row_bg + gx * ramp[x]);
-                // The float bound in 8-lane blocks, then the exact test on its candidates; both
-                // index the block from x0 (ramp and out shifted alike, patches shifted back).
-                const int sub = subtract_and_flag(lc, lmid, ramp.data() + x0, w, row_bg, gx, kr, contrast,
-                                                  lout, flag_blocks.data());
-                rejected += replace_outliers(lu, lc, ld, lmid, flag_blocks.data(), sub, ramp.data() + x0, w,
-                                             row_bg, gx, kr, contrast, out + x0, nullptr, level,
-                                             check_sat ? &saturated : nullptr, &patches, x0);
-                for (int x = x0; x < x1; ++x) row_max = std::max(row_max, out[x]);
+                for (int x = x0; x < x1; ++x) {
+                    if (!pass[x - x0]) continue;
+                    float nu[3], nc[3], nd[3], nm[3];
+                    for (int c = 0; c < 3; ++c) {
+                        const int xx = std::clamp(x - 1 + c, 0, n - 1);
+                        nu[c] = static_cast<float>(up[xx]);
+                        nc[c] = static_cast<float>(cur[xx]);
+                        nd[c] = static_cast<float>(down[xx]);
+                    }
+                    column_median(nu, nc, nd, 3, nm);
+                    const int one_block = 0;
+                    rejected += replace_outliers(nu, nc, nd, nm, &one_block, 1, ramp.data() + x, 1, row_bg,
+                                                 gx, kr, contrast, out + x, nullptr, level,
+                                                 check_sat ? &saturated : nullptr, &patches, x);
+                }
+                if (write_out) {
+                    for (int x = x0; x < x1; ++x) row_max = std::max(row_max, out[x]);
+                } else {
+                    // gx = 0: an unreplaced pixel's value float(v) - row_bg is monotone in v.
+                    std::size_t q = first_patch;
+                    bool kept = false;
+                    T top_v = 0;
+                    for (int x = x0; x < x1; ++x) {
+                        if (q < patches.size() && patches[q].x == x) {
+                            row_max = std::max(row_max, patches[q++].value);
+                            continue;
+                        }
+                        top_v = std::max(top_v, cur[x]);
+                        kept = true;
+                    }
+                    if (kept) row_max = std::max(row_max, static_cast<float>(top_v) - row_bg);
+                }
             }
             patch_begin[static_cast<std::size_t>(y) + 1] = static_cast<int>(patches.size());
             const bool beam_row = threshold_known && row_max > threshold;
-            finish_row(y, row_max, write_out || !beam_row ? out : work_row(y, 0, n));
+            if (beam_row && !write_out) {
+                // Only the columns that can be above threshold are recomputed and scanned: with
+                // gx = 0 a pixel is above iff fl(v - row_bg) > threshold, which needs v > threshold
+                // + row_bg (rounding is monotone and threshold a float), so v > t is necessary for
+                // t = floor(threshold + row_bg) - 1; replaced pixels above threshold widen the range.
+                const double t = std::floor(static_cast<double>(threshold) + static_cast<double>(row_bg)) - 1;
+                int xa = 0, xb = n;
+                if (t >= 0 && t < kMax) {
+                    xa = first_above(cur, n, static_cast<T>(t));
+                    xb = last_above(cur, n, static_cast<T>(t)) + 1;
+                    for (int i = patch_begin[y]; i < static_cast<int>(patches.size()); ++i) {
+                        const Patch& p = patches[static_cast<std::size_t>(i)];
+                        if (p.value > threshold) {
+                            xa = std::min(xa, p.x);
+                            xb = std::max(xb, p.x + 1);
+                        }
+                    }
+                }
+                if (xa < xb)
+                    finish_row_range(y, row_max, work_row(y, xa, xb - xa), xa, xb - xa);
+                else
+                    finish_row_range(y, row_max, out, 0, 0);
+            } else {
+                finish_row(y, row_max, out);
+            }
         }
         patch_begin[static_cast<std::size_t>(m)] = static_cast<int>(patches.size());
     };
@@ -1316,6 +1494,40 @@ BeamStats Analyzer::Impl::analyze(const ImageView& f) {
         if (fy.ok) {
             st.fit_sigma_y = fy.sigma;
             st.fit_centroid_y = ry + fy.center;
+        }
+        // A small spot: the 2-D fit over +-4 fit-sigma, started from the projections' fits. The
+        // projections sum the band's background noise into every sample; the 2-D fit weighs each
+        // pixel once (docs/imaging.md: ~1.03x the Cramer-Rao bound at SNR 10, the projections
+        // ~1.4x). Not in threshold_moments mode: a cut would bias the model fit.
+        if (st.fit_ok && opt.fit_2d_max_sigma > 0 && !opt.threshold_moments &&
+            std::max(fx.sigma, fy.sigma) <= opt.fit_2d_max_sigma) {
+            Moments g;
+            g.cx = fx.center;
+            g.cy = fy.center;
+            g.vxx = fx.sigma * fx.sigma;
+            g.vyy = fy.sigma * fy.sigma;
+            const Rect r = window_around(g, 2.0);
+            const int w = r.width(), h = r.height();
+            fit2d_values.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+            const float ped = static_cast<float>(pedestal);
+            for (int y = r.y0; y < r.y1; ++y) {
+                const float* row = work_row(y, r.x0, w);
+                float* dst =
+                    fit2d_values.data() + static_cast<std::size_t>(y - r.y0) * static_cast<std::size_t>(w);
+                for (int i = 0; i < w; ++i) dst[i] = row[i] - ped;
+            }
+            // The projection's amplitude is A sqrt(2 pi) sigma_y over the band (99.7 % of it).
+            const double amp = fx.amplitude / (std::sqrt(2 * M_PI) * fy.sigma);
+            fit2d_scratch.resize(2 * fit2d_values.size());
+            const Gaussian2dFit f2 = fit_gaussian_2d(fit2d_values, w, h, r.x0, r.y0, fx.center, fy.center,
+                                                     fx.sigma, fy.sigma, amp, fit2d_scratch);
+            if (f2.ok) {
+                st.fit_sigma_x = std::sqrt(f2.vxx);
+                st.fit_sigma_y = std::sqrt(f2.vyy);
+                st.fit_centroid_x = rx + f2.center_x;
+                st.fit_centroid_y = ry + f2.center_y;
+                st.fit_2d = true;
+            }
         }
     }
 

@@ -29,9 +29,9 @@ struct DirichletClassifierOptions {
     // precise only at its few points, takes a shorter one), which shrinks the minority class's region.
     bool shared_hyperparameters = true;
     // Lengthscale prior of the class GPs: log l ~ N(log(d) / 2 - 1.35, 1), a median of 0.37 in 2-D
-    // (d-scaled as Hvarfner et al. 2024, but about 6x shorter than the regression default: a
-    // validity boundary is a sharper feature than an objective's trend, and the regression prior
-    // lets small valid regions be smoothed away). Replaces gp.priors.lengthscale; false keeps gp's.
+    // and 0.73 in 8-D (d-scaled as Hvarfner et al. 2024, but about 6x shorter than their prior, the
+    // regression default when this was measured, which let small valid regions be smoothed away).
+    // Replaces gp.priors.lengthscale; false keeps gp's.
     bool validity_lengthscale_prior = true;
     // Class GPs are fitted with more restarts than the regression default: their objective, under
     // the strongly heteroskedastic Dirichlet noise, has more local optima.

@@ -32,11 +32,6 @@ std::string shape(Eigen::Index rows, Eigen::Index cols) {
     return std::to_string(rows) + "x" + std::to_string(cols);
 }
 
-LogNormalPrior lengthscale_prior(const Priors& p, int d) {
-    // Hvarfner et al. 2024: LogNormal(sqrt(2) + log(d) / 2, sqrt(3)).
-    return p.lengthscale.value_or(
-        LogNormalPrior{std::numbers::sqrt2 + 0.5 * std::log(static_cast<double>(d)), std::sqrt(3.0)});
-}
 
 double normal_log_density(double x, double loc, double scale, double* dlogp) {
     const double z = (x - loc) / scale;
@@ -98,7 +93,7 @@ Eigen::VectorXd GaussianProcess::default_hyperparameters() const {
     Eigen::VectorXd theta = Eigen::VectorXd::Zero(num_hyperparameters());
     const auto& tr = kernel_.transform();
     theta(0) = options_.priors.outputscale.loc;
-    theta.segment(1, tr.num_lengthscales()).setConstant(lengthscale_prior(options_.priors, dim_).loc);
+    theta.segment(1, tr.num_lengthscales()).setConstant(options_.priors.lengthscale.loc);
     theta(idx_noise()) = options_.priors.noise.loc;
     return clamped(theta);
 }
@@ -389,8 +384,8 @@ Eigen::VectorXd GaussianProcess::log_marginal_likelihood_gradient() const {
 
 namespace {
 
-double log_prior_at(const Eigen::VectorXd& theta, const Priors& priors, const kernel::Transform& tr, int dim,
-                    int idx_noise, int idx_mean, Eigen::VectorXd* gradient) {
+double log_prior_at(const Eigen::VectorXd& theta, const Priors& priors, const kernel::Transform& tr, int idx_noise,
+                    int idx_mean, Eigen::VectorXd* gradient) {
     if (gradient) gradient->setZero(theta.size());
     if (!priors.enabled) return 0.0;
     double lp = 0.0, g = 0.0;
@@ -399,7 +394,7 @@ double log_prior_at(const Eigen::VectorXd& theta, const Priors& priors, const ke
         if (gradient) (*gradient)(i) += g;
     };
     term(0, priors.outputscale.loc, priors.outputscale.scale);
-    const LogNormalPrior ls = lengthscale_prior(priors, dim);
+    const LogNormalPrior& ls = priors.lengthscale;
     for (int i = 0; i < tr.num_lengthscales(); ++i) term(1 + i, ls.loc, ls.scale);
     for (int i = 0; i < tr.num_skew(); ++i) term(1 + tr.num_lengthscales() + i, 0.0, priors.skew_scale);
     term(idx_noise, priors.noise.loc, priors.noise.scale);
@@ -410,7 +405,7 @@ double log_prior_at(const Eigen::VectorXd& theta, const Priors& priors, const ke
 }  // namespace
 
 double GaussianProcess::log_prior(Eigen::VectorXd* gradient) const {
-    return log_prior_at(theta_, options_.priors, kernel_.transform(), dim_, idx_noise(), idx_mean(),
+    return log_prior_at(theta_, options_.priors, kernel_.transform(), idx_noise(), idx_mean(),
                         gradient);
 }
 
@@ -555,9 +550,10 @@ std::vector<Eigen::VectorXd> GaussianProcess::fit_starts(const FitOptions& optio
     Eigen::VectorXd base = fitted_ ? theta_ : default_hyperparameters();
     if (!fitted_ && X_.rows() >= 2) {
         // Median heuristic (e.g. Garreau et al. 2017): every lengthscale at the median pairwise
-        // distance, so the median scaled distance is 1. The prior mode (e^{sqrt 2} sqrt(d): 5.8 at
-        // d = 2, 11.6 at d = 8) gives an almost constant kernel on [0,1]^d, from which L-BFGS
-        // crawls (measured at d = 8, n = 128: 194 evaluations to a worse optimum, against 131).
+        // distance, so the median scaled distance is 1, whatever the prior's mode. Measured with the
+        // earlier dimension-scaled prior, whose mode (11.6 at d = 8) gave an almost constant kernel
+        // on [0,1]^d: L-BFGS crawled from there (d = 8, n = 128: 194 evaluations to a worse optimum,
+        // against 131).
         std::vector<double> dist;
         dist.reserve(static_cast<std::size_t>(X_.rows() * (X_.rows() - 1) / 2));
         for (Eigen::Index i = 0; i < X_.rows(); ++i)
@@ -571,7 +567,7 @@ std::vector<Eigen::VectorXd> GaussianProcess::fit_starts(const FitOptions& optio
     std::mt19937_64 rng(options.seed);
     std::normal_distribution<double> normal(0.0, 1.0);
     const auto& tr = kernel_.transform();
-    const LogNormalPrior ls = lengthscale_prior(priors, dim_);
+    const LogNormalPrior& ls = priors.lengthscale;
     for (int r = 0; r < options.random_restarts; ++r) {
         Eigen::VectorXd t = base;
         t(0) = priors.outputscale.loc + priors.outputscale.scale * normal(rng);
@@ -604,7 +600,7 @@ FitReport GaussianProcess::fit(const FitOptions& options) {
     auto evaluate = [&](const Eigen::VectorXd& theta, Eigen::VectorXd* grad) {
         factorize(theta, k, ws);
         double value = lml(theta, ws);
-        value += log_prior_at(theta, priors, k.transform(), dim_, idx_noise(), idx_mean(),
+        value += log_prior_at(theta, priors, k.transform(), idx_noise(), idx_mean(),
                               grad ? &prior_grad : nullptr);
         if (grad) {
             grad->resize(theta.size());
@@ -658,7 +654,7 @@ FitReport GaussianProcess::fit_shared(const std::vector<GaussianProcess*>& model
     Eigen::VectorXd prior_grad, model_grad, model_theta;
     auto evaluate = [&](const Eigen::VectorXd& theta, Eigen::VectorXd* grad) {
         // Sum of the models' log marginal likelihoods plus the shared prior, counted once.
-        double value = log_prior_at(theta, first.options_.priors, first.kernel_.transform(), first.dim_,
+        double value = log_prior_at(theta, first.options_.priors, first.kernel_.transform(),
                                     first.idx_noise(), first.idx_mean(), grad ? &prior_grad : nullptr);
         if (grad) {
             *grad = prior_grad;

@@ -25,8 +25,11 @@ namespace alignd::gp {
 struct GPOptions {
     kernel::KernelOptions kernel;
     Priors priors;
-    // Lower bound of the learned noise variance, standardized units (the paper's jitter).
-    double noise_floor = 1e-6;
+    // Lower bound of the learned noise variance, standardized units (the paper's jitter). Measured
+    // noise sits far above it; it matters where a maximum is refined to a few 1e-6 of the output's
+    // spread, which a floor of 1e-6 (a noise sd of 1e-3 of that spread) blurred (docs/gp.md).
+    // Ill-conditioned factors still fall back on the jitter ladder.
+    double noise_floor = 1e-9;
     bool learn_noise = true;  // false: noise stays at its set value (at least the floor)
     bool learn_mean = true;   // false: constant mean stays at its set value (0 = the data mean)
 };

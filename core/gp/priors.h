@@ -2,8 +2,6 @@
 // the fit maximizes, so that 8 points in 8 dimensions still give a sane model.
 #pragma once
 
-#include <optional>
-
 namespace alignd::gp {
 
 // log v ~ Normal(loc, scale^2), i.e. v log-normal. The log-density is taken in the log variable
@@ -15,9 +13,13 @@ struct LogNormalPrior {
 
 struct Priors {
     bool enabled = true;
-    // Lengthscales (1 / D_ii). Default (unset): the dimension-scaled prior of Hvarfner et al. 2024,
-    // LogNormal(sqrt(2) + log(d) / 2, sqrt(3)), BoTorch's default since 0.12.
-    std::optional<LogNormalPrior> lengthscale;
+    // Lengthscales (1 / D_ii) in the normalized domain [0,1]^d: median e^-1 = 0.37 of the search
+    // range, 95 % between 0.085 and 1.6. A beamline's 4 to 10 DOFs are a low-dimensional problem, and
+    // there the dimension-scaled prior of Hvarfner et al. 2024 (median 10 at d = 6, built for tens
+    // of dimensions) let a dozen points switch most DOFs off, a trap warm-started refits never leave
+    // (measured on Hartmann-6, B4 and B8: docs/gp.md). Close to BoTorch's low-dimensional
+    // Gamma(3, 6) lengthscale prior, whose density in log l peaks at 0.5 with a spread of 0.58.
+    LogNormalPrior lengthscale{-1.0, 0.75};
     // Outputscale a^2 in standardized output units: median 1.
     LogNormalPrior outputscale{0.0, 1.0};
     // Noise variance in standardized output units: median exp(-4) = 0.018 (BoTorch's LogNormal(-4, 1)).

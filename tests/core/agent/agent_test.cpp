@@ -411,12 +411,14 @@ TEST_CASE("last_refit is unchanged by a tell that only conditions the models") {
 
 TEST_CASE("Cost-aware EI in the agent trades improvement for travel time and still optimizes") {
     // y moves 50 times slower than x: EI per second of travel should keep most moves short in y.
+    // Only the moves the acquisition chose count: the 4 design points are the same in both runs
+    // and their travel (149 s here) would otherwise dominate the comparison.
     Problem p = quadratic_problem();
     p.dofs[1].speed = 0.02;
     auto travel = [](const Agent& agent) {
         double seconds = 0.0;
         const auto& h = agent.history();
-        for (std::size_t i = 1; i < h.size(); ++i)
+        for (std::size_t i = 4; i < h.size(); ++i)
             seconds += std::max(std::abs(h[i].x[0] - h[i - 1].x[0]) / 1.0,
                                 std::abs(h[i].x[1] - h[i - 1].x[1]) / 0.02);
         return seconds;
@@ -437,7 +439,7 @@ TEST_CASE("Cost-aware EI in the agent trades improvement for travel time and sti
     }
     INFO("travel: plain EI " << seconds[0] << " s, cost-aware " << seconds[1] << " s; best " << best[0]
                              << ", " << best[1]);
-    CHECK(seconds[1] < 0.7 * seconds[0]);
+    CHECK(seconds[1] < 0.5 * seconds[0]);
     CHECK(best[1] > -0.05);  // still close to the optimum (0 at (0.3, -0.2)) after 20 evaluations
 }
 

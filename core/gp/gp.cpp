@@ -32,7 +32,6 @@ std::string shape(Eigen::Index rows, Eigen::Index cols) {
     return std::to_string(rows) + "x" + std::to_string(cols);
 }
 
-
 double normal_log_density(double x, double loc, double scale, double* dlogp) {
     const double z = (x - loc) / scale;
     if (dlogp) *dlogp = -z / scale;
@@ -384,8 +383,8 @@ Eigen::VectorXd GaussianProcess::log_marginal_likelihood_gradient() const {
 
 namespace {
 
-double log_prior_at(const Eigen::VectorXd& theta, const Priors& priors, const kernel::Transform& tr, int idx_noise,
-                    int idx_mean, Eigen::VectorXd* gradient) {
+double log_prior_at(const Eigen::VectorXd& theta, const Priors& priors, const kernel::Transform& tr,
+                    int idx_noise, int idx_mean, Eigen::VectorXd* gradient) {
     if (gradient) gradient->setZero(theta.size());
     if (!priors.enabled) return 0.0;
     double lp = 0.0, g = 0.0;
@@ -405,8 +404,7 @@ double log_prior_at(const Eigen::VectorXd& theta, const Priors& priors, const ke
 }  // namespace
 
 double GaussianProcess::log_prior(Eigen::VectorXd* gradient) const {
-    return log_prior_at(theta_, options_.priors, kernel_.transform(), idx_noise(), idx_mean(),
-                        gradient);
+    return log_prior_at(theta_, options_.priors, kernel_.transform(), idx_noise(), idx_mean(), gradient);
 }
 
 double GaussianProcess::objective(Eigen::VectorXd* gradient) const {
@@ -600,8 +598,8 @@ FitReport GaussianProcess::fit(const FitOptions& options) {
     auto evaluate = [&](const Eigen::VectorXd& theta, Eigen::VectorXd* grad) {
         factorize(theta, k, ws);
         double value = lml(theta, ws);
-        value += log_prior_at(theta, priors, k.transform(), idx_noise(), idx_mean(),
-                              grad ? &prior_grad : nullptr);
+        value +=
+            log_prior_at(theta, priors, k.transform(), idx_noise(), idx_mean(), grad ? &prior_grad : nullptr);
         if (grad) {
             grad->resize(theta.size());
             lml_gradient(theta, k, ws, *grad);

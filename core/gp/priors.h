@@ -14,12 +14,13 @@ struct LogNormalPrior {
 struct Priors {
     bool enabled = true;
     // Lengthscales (1 / D_ii) in the normalized domain [0,1]^d: median e^-1 = 0.37 of the search
-    // range, 95 % between 0.085 and 1.6. A beamline's 4 to 10 DOFs are a low-dimensional problem, and
+    // range, 95 % between 0.03 and 4.3. A beamline's 4 to 10 DOFs are a low-dimensional problem, and
     // there the dimension-scaled prior of Hvarfner et al. 2024 (median 10 at d = 6, built for tens
-    // of dimensions) let a dozen points switch most DOFs off, a trap warm-started refits never leave
-    // (measured on Hartmann-6, B4 and B8: docs/gp.md). Close to BoTorch's low-dimensional
-    // Gamma(3, 6) lengthscale prior, whose density in log l peaks at 0.5 with a spread of 0.58.
-    LogNormalPrior lengthscale{-1.0, 0.75};
+    // of dimensions) let a dozen points switch most DOFs off, a trap that warm-started refits never
+    // leave. A tighter prior (scale 0.75) gains more on Hartmann-6 but keeps a DOF that an output
+    // does not depend on (a mirror's pitch for the other plane's spot size) from being switched
+    // off, which cost the twins' alignments. Measured: docs/gp.md.
+    LogNormalPrior lengthscale{-1.0, 1.25};
     // Outputscale a^2 in standardized output units: median 1.
     LogNormalPrior outputscale{0.0, 1.0};
     // Noise variance in standardized output units: median exp(-4) = 0.018 (BoTorch's LogNormal(-4, 1)).

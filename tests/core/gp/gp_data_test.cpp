@@ -1,8 +1,10 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <random>
 
 #include "core/error.h"
 #include "core/gp/gp.h"
@@ -184,6 +186,60 @@ TEST_CASE("Incremental observations give the same posterior and marginal likelih
                        Eigen::MatrixXd(llt.matrixL()).diagonal().array().log().sum() -
                        8.0 * std::log(2 * std::numbers::pi);
     CHECK(target.log_marginal_likelihood() == Approx(lml).epsilon(1e-10));
+}
+
+TEST_CASE("A beam-like bump in six DOFs keeps every DOF in the model through warm refits") {
+    // Every DOF matters (true lengthscale about 0.4 of the range). The dimension-scaled prior used
+    // before (median 10 at d = 6) let the first dozen points explain the data with a few DOFs and
+    // left 2 to 4 lengthscales near 10 for good: the marginal likelihood is flat there, so warm
+    // refits never brought them back (measured on these three designs: largest 9.3 to 10.3).
+    const int d = 6;
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
+        const Eigen::MatrixXd X = sampling::sobol(36, d, seed);
+        Eigen::VectorXd y(36);
+        for (int i = 0; i < 36; ++i) {
+            double r2 = 0.0;
+            for (int j = 0; j < d; ++j) r2 += std::pow(X(i, j) - (0.3 + 0.08 * j), 2);
+            const double side = std::pow(X(i, 0) - 0.8, 2) + std::pow(X(i, 5) - 0.2, 2);
+            y(i) = std::exp(-3.0 * r2) + 0.3 * std::exp(-4.0 * side);
+        }
+        gp::GPOptions o;
+        o.kernel.transform = kernel::TransformKind::ard;
+        gp::GaussianProcess model(d, o);
+        model.set_data(X.topRows(12), y.head(12));
+        model.fit({.random_restarts = 1});
+        for (int n = 16; n <= 36; n += 4) {
+            model.add_observations(X.middleRows(n - 4, 4), y.segment(n - 4, 4));
+            model.fit({.random_restarts = 1});
+        }
+        INFO("design " << seed << ", lengthscales " << model.lengthscales().transpose());
+        CHECK(model.lengthscales().maxCoeff() < 2.0);
+        CHECK(model.lengthscales().minCoeff() > 0.1);
+    }
+}
+
+TEST_CASE("Sixteen noisy points of an output of one DOF leave the other DOFs nearly flat") {
+    // The other side of the lengthscale prior: a spot size depends on one mirror's pitch and not on
+    // the other plane's DOFs. A prior of log l ~ N(-1, 0.75^2), which gains on Hartmann-6, held those
+    // lengthscales near 1.3 here (and cost the twins' alignments); the default lets them grow.
+    const int d = 4, n = 16;
+    for (std::uint64_t seed : {1u, 2u, 4u}) {
+        const Eigen::MatrixXd X = sampling::sobol(n, d, seed);
+        std::mt19937_64 rng(seed);
+        std::normal_distribution<double> noise(0.0, 0.05);
+        Eigen::VectorXd y(n);
+        for (int i = 0; i < n; ++i) y(i) = std::exp(-8.0 * std::pow(X(i, 0) - 0.4, 2)) + noise(rng);
+        gp::GPOptions o;
+        o.kernel.transform = kernel::TransformKind::ard;
+        gp::GaussianProcess model(d, o);
+        model.set_data(X, y);
+        model.fit({.random_restarts = 1});
+        Eigen::VectorXd others = model.lengthscales().tail(3);
+        std::sort(others.begin(), others.end());
+        INFO("design " << seed << ", lengthscales " << model.lengthscales().transpose());
+        CHECK(model.lengthscales()(0) < 0.5);
+        CHECK(others(1) > 1.8);  // the median of the three: correlation at least 0.8 across the range
+    }
 }
 
 TEST_CASE("A warm refit starts from the previous fit and does at least as well as it") {

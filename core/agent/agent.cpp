@@ -268,10 +268,10 @@ struct Agent::Impl {
     }
 
     // Fits the latent GP and its S = 0 restriction and keeps the one with the higher leave-one-out
-    // log predictive probability (Rasmussen and Williams Eq. 5.10-5.12). A MAP fit can use the
-    // d(d-1)/2 rotations to raise the marginal likelihood of a dozen points, so the likelihood cannot
-    // judge them; the held-out predictions can. A tie keeps the simpler ARD kernel. Only the model
-    // in use is reported.
+    // log predictive probability (Rasmussen and Williams Eq. 5.10-5.12), less 1 nat per skew entry
+    // for the latent one. A MAP fit can use the d(d-1)/2 rotations to raise the marginal likelihood
+    // of a dozen points, so the likelihood cannot judge them; the held-out predictions can. A tie
+    // keeps the simpler ARD kernel. Only the model in use is reported.
     void train_selected(KernelPair& pair, GPPtr& chosen, const std::vector<Eigen::RowVectorXd>& xs,
                         const std::vector<double>& ys, bool refit) {
         const gp::GPOptions lat = gp_options();
@@ -285,8 +285,11 @@ struct Agent::Impl {
         ard.kernel.latent_groups.clear();
         const auto fit_latent = train(pair.latent, xs, ys, refit, lat);
         const auto fit_ard = train(pair.ard, xs, ys, refit, ard);
-        const bool latent_wins =
-            pair.latent->leave_one_out_log_predictive() > pair.ard->leave_one_out_log_predictive();
+        // Akaike's penalty, 1 nat per skew entry: the held-out points were part of the data the
+        // skew entries were fitted to, so leave-one-out flatters the kernel with more of them.
+        const int extra = pair.latent->num_hyperparameters() - pair.ard->num_hyperparameters();
+        const bool latent_wins = pair.latent->leave_one_out_log_predictive() - extra >
+                                 pair.ard->leave_one_out_log_predictive();
         chosen = latent_wins ? pair.latent : pair.ard;
         if (const auto& fr = latent_wins ? fit_latent : fit_ard) report_fit(*chosen, *fr);
     }

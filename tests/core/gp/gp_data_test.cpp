@@ -191,7 +191,7 @@ TEST_CASE("Incremental observations give the same posterior and marginal likelih
 TEST_CASE("A beam-like bump in six DOFs keeps every DOF in the model through warm refits") {
     // Every DOF matters (true lengthscale about 0.4 of the range). The dimension-scaled prior used
     // before (median 10 at d = 6) let the first dozen points explain the data with a few DOFs and
-    // left 2 to 4 lengthscales near 10 for good: the marginal likelihood is flat there, so warm
+    // left 1 to 4 lengthscales near 10 for good: the marginal likelihood is flat there, so warm
     // refits never brought them back (measured on these three designs: largest 9.3 to 10.3).
     const int d = 6;
     for (std::uint64_t seed : {1u, 2u, 3u}) {

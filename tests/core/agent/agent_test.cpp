@@ -480,3 +480,32 @@ TEST_CASE("Kernel selection keeps the rotations where the DOFs are coupled and d
     // Without selection the latent kernel is always used.
     CHECK(has_skew(model_after(axis_aligned, 24, false)));
 }
+
+TEST_CASE(
+    "Kernel selection charges the rotations: an axis-aligned bump in six DOFs keeps ARD at every tell") {
+    // 15 skew entries fitted to the same points that leave-one-out then scores flatter the latent
+    // kernel; without the penalty of 1 nat per entry it won every one of these 9 tells (and on 5
+    // other seeds), with it none.
+    Problem p;
+    for (const char* name : {"x0", "x1", "x2", "x3", "x4", "x5"}) p.dofs.push_back(dof(name, 0.0, 1.0));
+    Objective f;
+    f.name = "f";
+    p.objectives = {f};
+    auto bump = [](const std::vector<double>& x) {
+        const double a[6] = {3, 6, 10, 4, 8, 5}, c[6] = {0.3, 0.6, 0.45, 0.7, 0.35, 0.55};
+        double r = 0.0;
+        for (int j = 0; j < 6; ++j) r += a[j] * (x[j] - c[j]) * (x[j] - c[j]);
+        return std::exp(-r);
+    };
+    Agent agent(p, AgentOptions{}, std::vector<double>(6, 0.5));
+    int tells = 0;
+    while (agent.num_observations() < 36) {
+        std::vector<Observation> batch;
+        for (const auto& x : agent.ask(4)) batch.push_back(observe(x, bump(x)));
+        agent.tell(batch);
+        ++tells;
+        INFO("tell " << tells);
+        REQUIRE(agent.last_refit().models.size() == 1);
+        CHECK_FALSE(has_skew(agent.last_refit().models[0]));
+    }
+}

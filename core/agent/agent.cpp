@@ -287,8 +287,8 @@ struct Agent::Impl {
         const auto fit_ard = train(pair.ard, xs, ys, refit, ard);
         // Akaike's penalty, 1 nat per skew entry: the held-out points were part of the data the
         // skew entries were fitted to, so leave-one-out flatters the kernel with more of them.
-        const int extra = pair.latent->num_hyperparameters() - pair.ard->num_hyperparameters();
-        const bool latent_wins = pair.latent->leave_one_out_log_predictive() - extra >
+        const int skew_entries = pair.latent->kernel().transform().num_skew();
+        const bool latent_wins = pair.latent->leave_one_out_log_predictive() - skew_entries >
                                  pair.ard->leave_one_out_log_predictive();
         chosen = latent_wins ? pair.latent : pair.ard;
         if (const auto& fr = latent_wins ? fit_latent : fit_ard) report_fit(*chosen, *fr);
